@@ -1,0 +1,88 @@
+//! [`Contact`]: a law composed as normal law × normal damping × tangential law.
+
+use crate::damping::NormalDamping;
+use crate::law::{ContactForce, ContactInput, ContactLaw};
+use crate::normal::NormalLaw;
+use crate::space::Space;
+use crate::tangential::TangentialLaw;
+
+/// A contact law built from an elastic normal law `N`, a normal damping `D`
+/// and a tangential law `T`:
+/// `f_n = f_el(δ) + f_d(v_n)`, `f_t = T(ξ, v_t; μ f_n, k_n = f_el/δ)`.
+///
+/// ```
+/// use contact_laws::{Contact, ContactInput, ContactLaw, CundallStrack, Dim2, Hookean, Vec2, Viscous};
+/// let law = Contact::new(Hookean::new(785.0)?, Viscous::new(2.0)?, CundallStrack::new(0.5)?);
+/// let input = ContactInput::<Dim2> {
+///     overlap: 0.01,
+///     normal: Vec2::new(0.0, 1.0),
+///     relative_velocity: Vec2::new(0.1, -0.2),
+///     pair_diameter: 1.0,
+///     effective_mass: 0.4,
+///     dt: 1e-3,
+/// };
+/// let mut spring = Default::default();
+/// let f = law.force(&input, &mut spring);
+/// // f_n = K δ − γ m v_n = 7.85 + 0.16
+/// assert!((f.normal - 8.01).abs() < 1e-12);
+/// assert!(f.tangential.norm() <= 0.5 * f.normal);
+/// # Ok::<(), contact_laws::ParameterError>(())
+/// ```
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Contact<N, D, T> {
+    /// Elastic normal force.
+    pub normal: N,
+    /// Normal damping.
+    pub damping: D,
+    /// Tangential force.
+    pub tangential: T,
+}
+
+impl<N, D, T> Contact<N, D, T> {
+    /// Composes the three parts.
+    pub const fn new(normal: N, damping: D, tangential: T) -> Self {
+        Self { normal, damping, tangential }
+    }
+}
+
+impl<S, N, D, T> ContactLaw<S> for Contact<N, D, T>
+where
+    S: Space,
+    N: NormalLaw,
+    D: NormalDamping,
+    T: TangentialLaw<S>,
+{
+    type History = T::History;
+    const TANGENTIAL: bool = T::ACTIVE;
+
+    #[inline(always)]
+    fn force(&self, c: &ContactInput<S>, history: &mut T::History) -> ContactForce<S> {
+        let kn = self.normal.secant_stiffness::<S>(c.overlap, c.pair_diameter);
+        let v_n = S::dot(&c.relative_velocity, &c.normal);
+        let f_n = kn * c.overlap + self.damping.force(v_n, c.effective_mass);
+        let tangential = if T::ACTIVE {
+            self.tangential.force(
+                &c.normal,
+                &c.relative_velocity,
+                f_n,
+                kn,
+                c.effective_mass,
+                c.dt,
+                history,
+            )
+        } else {
+            S::zero()
+        };
+        ContactForce { normal: f_n, tangential }
+    }
+
+    fn elastic_energy(&self, overlap: f64, pair_diameter: f64, history: &T::History) -> f64 {
+        let normal = self.normal.energy::<S>(overlap, pair_diameter);
+        if T::ACTIVE {
+            let kn = self.normal.secant_stiffness::<S>(overlap, pair_diameter);
+            normal + self.tangential.energy(kn, history)
+        } else {
+            normal
+        }
+    }
+}

@@ -1,0 +1,50 @@
+//! A discrete-element (DEM) engine for granular media, written once for 2D
+//! (disks) and 3D (spheres) through the [`Space`] trait.
+//!
+//! - [`Particles`]: struct-of-arrays storage with stable ids, re-sorted
+//!   spatially (by cell) at every neighbour-list rebuild for cache locality;
+//! - neighbour search: linked cells feeding a half Verlet list with a skin,
+//!   rebuilt only when some particle has moved more than half the skin, with
+//!   contact history carried across rebuilds by particle id;
+//! - [`Simulation`]: velocity Verlet with spin and torques only when the law
+//!   has tangential forces, plane [`Wall`]s and periodic axes ([`Domain`]),
+//!   gravity, a per-step observer, and a stability monitor that stops the run
+//!   with [`DemError::Unstable`] instead of continuing on NaN or runaway
+//!   overlaps;
+//! - forces computed in parallel with rayon ([`Parallelism`]), bitwise
+//!   independent of the thread count.
+//!
+//! The engine is generic over any [`contact_laws::ContactLaw`], so each law
+//! gets its own monomorphized hot loop.
+//!
+//! ```
+//! use contact_laws::{Contact, Dim2, Frictionless, Hookean, Viscous, Vec2};
+//! use dem_core::{Config, Domain, Particles, Simulation};
+//! // A grain dropped on the floor comes to rest at overlap m g / K.
+//! let (k, m, g) = (1.0e4, 1.0, 1.0);
+//! let mut p = Particles::<Dim2>::new();
+//! p.push(Vec2::new(0.0, 0.6), Vec2::zeros(), 0.5, m)?;
+//! let law = Contact::new(Hookean::new(k)?, Viscous::new(20.0)?, Frictionless);
+//! let domain = Domain::open().with_wall(dem_core::Wall::axis(1, 0.0, true)?);
+//! let cfg = Config::new(1e-3).with_gravity(Vec2::new(0.0, -g));
+//! let mut sim = Simulation::new(p, law, domain, cfg)?;
+//! sim.run(20_000, |_| std::ops::ControlFlow::Continue(()))?;
+//! let y = sim.particles().positions()[0].y;
+//! assert!(((0.5 - y) - m * g / k).abs() < 1e-6);
+//! # Ok::<(), dem_core::DemError>(())
+//! ```
+
+pub mod domain;
+pub mod error;
+mod forces;
+mod neighbor;
+pub mod parallel;
+pub mod particles;
+pub mod simulation;
+
+pub use contact_laws::{Angular, Dim2, Dim3, Space, Vec2, Vec3, Vector};
+pub use domain::{Domain, Wall};
+pub use error::DemError;
+pub use parallel::Parallelism;
+pub use particles::Particles;
+pub use simulation::{Config, ParticlesGuard, Simulation, Stats};

@@ -1,0 +1,357 @@
+//! Neighbour search: a linked-cell grid feeding a half Verlet list with a
+//! skin, particles re-sorted by cell at every rebuild, and per-pair contact
+//! history carried across rebuilds by particle id.
+//!
+//! Each pair is stored once, under the particle with the lower stable id
+//! (the *owner*), so a pair keeps its orientation — and its history — however
+//! the particles are re-sorted. A transposed list (pairs by partner) lets the
+//! reaction forces be gathered per particle in a fixed order, which keeps the
+//! force sums independent of the thread count.
+
+use contact_laws::Space;
+use rayon::prelude::*;
+
+use crate::domain::Domain;
+use crate::error::{DemError, invalid};
+use crate::parallel::CHUNK;
+use crate::particles::Particles;
+
+/// The cell grid of one rebuild.
+#[derive(Clone, Debug)]
+pub(crate) struct Grid {
+    origin: [f64; 3],
+    inv_width: [f64; 3],
+    n: [usize; 3],
+    periodic: [bool; 3],
+}
+
+impl Grid {
+    /// Cells at least `cutoff` wide covering the particles (non-periodic
+    /// axes: their bounding box at this rebuild; periodic axes: the period).
+    fn new<S: Space>(positions: &[S::Vector], domain: &Domain<S>, cutoff: f64) -> Result<Self, DemError> {
+        let mut g = Grid { origin: [0.0; 3], inv_width: [0.0; 3], n: [1; 3], periodic: [false; 3] };
+        let mut width = cutoff;
+        let limit = (8 * positions.len()).max(1024);
+        loop {
+            let mut total = 1usize;
+            for k in 0..S::DIM {
+                if let Some((lo, hi)) = domain.periodic_bounds(k) {
+                    let n = ((hi - lo) / width).floor() as usize;
+                    if n < 3 {
+                        if width == cutoff {
+                            return Err(invalid(
+                                "periodic length",
+                                hi - lo,
+                                ">= 3 × (largest diameter + skin)",
+                            ));
+                        }
+                        // Coarsening to bound memory made the grid too small: use 3.
+                        g.n[k] = 3;
+                    } else {
+                        g.n[k] = n;
+                    }
+                    g.origin[k] = lo;
+                    g.inv_width[k] = g.n[k] as f64 / (hi - lo);
+                    g.periodic[k] = true;
+                } else {
+                    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+                    for x in positions {
+                        let v = S::component(x, k);
+                        lo = lo.min(v);
+                        hi = hi.max(v);
+                    }
+                    if positions.is_empty() {
+                        (lo, hi) = (0.0, 0.0);
+                    }
+                    let n = (((hi - lo) / width).floor() as usize).max(1);
+                    g.n[k] = n;
+                    g.origin[k] = lo;
+                    g.inv_width[k] = 1.0 / width;
+                }
+                total = total.saturating_mul(g.n[k]);
+            }
+            if total <= limit {
+                return Ok(g);
+            }
+            // A few particles far apart: coarser cells keep memory O(N).
+            width *= 2.0;
+        }
+    }
+
+    fn total(&self) -> usize {
+        self.n[0] * self.n[1] * self.n[2]
+    }
+
+    #[inline(always)]
+    fn coords<S: Space>(&self, x: &S::Vector) -> [usize; 3] {
+        let mut c = [0usize; 3];
+        for (k, ck) in c.iter_mut().enumerate().take(S::DIM) {
+            let f = ((S::component(x, k) - self.origin[k]) * self.inv_width[k]).floor();
+            *ck = if f <= 0.0 { 0 } else { (f as usize).min(self.n[k] - 1) };
+        }
+        c
+    }
+
+    #[inline(always)]
+    fn linear(&self, c: [usize; 3]) -> usize {
+        (c[2] * self.n[1] + c[1]) * self.n[0] + c[0]
+    }
+
+    /// Linear indices of the (up to 3^D) cells around `c`, including `c`.
+    fn neighbours<S: Space>(&self, c: [usize; 3], out: &mut Vec<usize>) {
+        out.clear();
+        let range = |k: usize| -> std::ops::RangeInclusive<i64> {
+            if k < S::DIM { -1..=1 } else { 0..=0 }
+        };
+        for dz in range(2) {
+            for dy in range(1) {
+                for dx in range(0) {
+                    let mut nc = [0usize; 3];
+                    let mut ok = true;
+                    for (k, d) in [dx, dy, dz].into_iter().enumerate() {
+                        let v = c[k] as i64 + d;
+                        let n = self.n[k] as i64;
+                        if self.periodic[k] {
+                            nc[k] = v.rem_euclid(n) as usize;
+                        } else if v < 0 || v >= n {
+                            ok = false;
+                        } else {
+                            nc[k] = v as usize;
+                        }
+                    }
+                    if ok {
+                        out.push(self.linear(nc));
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The half neighbour list with its history, reverse index and the wall list.
+#[derive(Clone, Debug)]
+pub(crate) struct NeighborList<S: Space, H> {
+    /// Pairs of owner `i` are `offsets[i]..offsets[i+1]`.
+    pub offsets: Vec<u32>,
+    /// Partner index of each pair.
+    pub partners: Vec<u32>,
+    /// Contact history of each pair (oriented owner → partner).
+    pub history: Vec<H>,
+    /// Pairs in which particle `j` is the partner: `reverse[reverse_offsets[j]..]`.
+    pub reverse_offsets: Vec<u32>,
+    pub reverse: Vec<u32>,
+    /// Reaction force on the partner, per pair (written by the force pass).
+    pub reaction: Vec<S::Vector>,
+    /// Reaction torque on the partner, per pair (empty without rotation).
+    pub reaction_torque: Vec<S::Angular>,
+    /// Wall candidates of particle `i`: `wall_ids[wall_offsets[i]..]`.
+    pub wall_offsets: Vec<u32>,
+    pub wall_ids: Vec<u32>,
+    pub wall_history: Vec<H>,
+    /// Number of rebuilds so far.
+    pub rebuilds: u64,
+}
+
+impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
+    pub fn empty() -> Self {
+        Self {
+            offsets: vec![0],
+            partners: Vec::new(),
+            history: Vec::new(),
+            reverse_offsets: vec![0],
+            reverse: Vec::new(),
+            reaction: Vec::new(),
+            reaction_torque: Vec::new(),
+            wall_offsets: vec![0],
+            wall_ids: Vec::new(),
+            wall_history: Vec::new(),
+            rebuilds: 0,
+        }
+    }
+
+    /// Re-sorts `particles` by cell and rebuilds every list, carrying the
+    /// history of pairs that persist.
+    pub fn rebuild(
+        &mut self,
+        particles: &mut Particles<S>,
+        domain: &Domain<S>,
+        skin: f64,
+        rotational: bool,
+        pool: &rayon::ThreadPool,
+    ) -> Result<(), DemError> {
+        let n = particles.len();
+        for x in particles.position.iter_mut() {
+            domain.wrap(x);
+        }
+        let r_max = particles.radius.iter().copied().fold(0.0, f64::max);
+        let cutoff = 2.0 * r_max + skin;
+        let grid = Grid::new::<S>(&particles.position, domain, cutoff)?;
+
+        // Counting sort by cell (stable, so ties keep their order).
+        let cell: Vec<u32> =
+            particles.position.iter().map(|x| grid.linear(grid.coords::<S>(x)) as u32).collect();
+        let mut start = vec![0u32; grid.total() + 1];
+        for &c in &cell {
+            start[c as usize + 1] += 1;
+        }
+        for c in 0..grid.total() {
+            start[c + 1] += start[c];
+        }
+        let mut fill = start.clone();
+        let mut order = vec![0u32; n];
+        for (i, &c) in cell.iter().enumerate() {
+            order[fill[c as usize] as usize] = i as u32;
+            fill[c as usize] += 1;
+        }
+
+        // Keep what is needed to carry history (nothing for zero-size history).
+        let carry = std::mem::size_of::<H>() > 0;
+        let old = carry.then(|| OldLists {
+            ids: particles.id.clone(),
+            local_of_id: particles.index.clone(),
+            offsets: std::mem::take(&mut self.offsets),
+            partners: std::mem::take(&mut self.partners),
+            history: std::mem::take(&mut self.history),
+            wall_offsets: std::mem::take(&mut self.wall_offsets),
+            wall_ids: std::mem::take(&mut self.wall_ids),
+            wall_history: std::mem::take(&mut self.wall_history),
+        });
+
+        particles.permute(&order);
+        let sorted_cell: Vec<u32> = order.iter().map(|&o| cell[o as usize]).collect();
+
+        // Pairs, owner = lower id, found in parallel over fixed chunks.
+        let pos = &particles.position;
+        let rad = &particles.radius;
+        let ids = &particles.id;
+        let chunks = n.div_ceil(CHUNK);
+        let built: Vec<(Vec<u32>, Vec<u32>)> = pool.install(|| {
+            (0..chunks)
+                .into_par_iter()
+                .map(|c| {
+                    let (a, b) = (c * CHUNK, ((c + 1) * CHUNK).min(n));
+                    let mut counts = Vec::with_capacity(b - a);
+                    let mut partners = Vec::with_capacity(8 * (b - a));
+                    let mut around = Vec::with_capacity(27);
+                    for i in a..b {
+                        let first = partners.len();
+                        let xi = pos[i];
+                        let c = grid.coords::<S>(&xi);
+                        debug_assert_eq!(grid.linear(c) as u32, sorted_cell[i]);
+                        grid.neighbours::<S>(c, &mut around);
+                        for &nc in &around {
+                            for j in start[nc] as usize..start[nc + 1] as usize {
+                                if ids[j] <= ids[i] {
+                                    continue;
+                                }
+                                let reach = rad[i] + rad[j] + skin;
+                                let d = domain.separation(&xi, &pos[j]);
+                                if S::norm_squared(&d) < reach * reach {
+                                    partners.push(j as u32);
+                                }
+                            }
+                        }
+                        partners[first..].sort_unstable();
+                        counts.push((partners.len() - first) as u32);
+                    }
+                    (counts, partners)
+                })
+                .collect()
+        });
+        let mut offsets = Vec::with_capacity(n + 1);
+        offsets.push(0u32);
+        let mut partners = Vec::new();
+        for (counts, p) in built {
+            for cnt in counts {
+                offsets.push(offsets.last().copied().unwrap_or(0) + cnt);
+            }
+            partners.extend_from_slice(&p);
+        }
+        let npairs = partners.len();
+
+        // Walls: candidates within r + skin of the plane.
+        let mut wall_offsets = Vec::with_capacity(n + 1);
+        wall_offsets.push(0u32);
+        let mut wall_ids = Vec::new();
+        for i in 0..n {
+            for (w, wall) in domain.walls.iter().enumerate() {
+                if wall.distance(&pos[i]) < rad[i] + skin {
+                    wall_ids.push(w as u32);
+                }
+            }
+            wall_offsets.push(wall_ids.len() as u32);
+        }
+
+        // History carried by (owner id, partner id) and (id, wall).
+        let mut history = vec![H::default(); npairs];
+        let mut wall_history = vec![H::default(); wall_ids.len()];
+        if let Some(old) = old {
+            for i in 0..n {
+                let Some(&old_i) = old.local_of_id.get(ids[i] as usize) else { continue };
+                let old_i = old_i as usize;
+                if old_i + 1 >= old.offsets.len() {
+                    continue; // particle added since the last rebuild
+                }
+                let (oa, ob) = (old.offsets[old_i] as usize, old.offsets[old_i + 1] as usize);
+                if oa < ob {
+                    for k in offsets[i] as usize..offsets[i + 1] as usize {
+                        let pid = ids[partners[k] as usize];
+                        if let Some(m) = (oa..ob).find(|&m| old.ids[old.partners[m] as usize] == pid)
+                        {
+                            history[k] = old.history[m];
+                        }
+                    }
+                }
+                let (wa, wb) = (old.wall_offsets[old_i] as usize, old.wall_offsets[old_i + 1] as usize);
+                for k in wall_offsets[i] as usize..wall_offsets[i + 1] as usize {
+                    if let Some(m) = (wa..wb).find(|&m| old.wall_ids[m] == wall_ids[k]) {
+                        wall_history[k] = old.wall_history[m];
+                    }
+                }
+            }
+        }
+
+        // Transposed list: pairs by partner, in pair order.
+        let mut reverse_offsets = vec![0u32; n + 1];
+        for &j in &partners {
+            reverse_offsets[j as usize + 1] += 1;
+        }
+        for j in 0..n {
+            reverse_offsets[j + 1] += reverse_offsets[j];
+        }
+        let mut fill = reverse_offsets.clone();
+        let mut reverse = vec![0u32; npairs];
+        for (k, &j) in partners.iter().enumerate() {
+            reverse[fill[j as usize] as usize] = k as u32;
+            fill[j as usize] += 1;
+        }
+
+        self.reaction.clear();
+        self.reaction.resize(npairs, S::zero());
+        self.reaction_torque.clear();
+        if rotational {
+            self.reaction_torque.resize(npairs, S::zero_angular());
+        }
+        self.offsets = offsets;
+        self.partners = partners;
+        self.history = history;
+        self.reverse_offsets = reverse_offsets;
+        self.reverse = reverse;
+        self.wall_offsets = wall_offsets;
+        self.wall_ids = wall_ids;
+        self.wall_history = wall_history;
+        self.rebuilds += 1;
+        Ok(())
+    }
+}
+
+struct OldLists<H> {
+    ids: Vec<u32>,
+    local_of_id: Vec<u32>,
+    offsets: Vec<u32>,
+    partners: Vec<u32>,
+    history: Vec<H>,
+    wall_offsets: Vec<u32>,
+    wall_ids: Vec<u32>,
+    wall_history: Vec<H>,
+}

@@ -1,0 +1,181 @@
+//! Struct-of-arrays particle storage with stable ids.
+
+use contact_laws::Space;
+
+use crate::error::{DemError, check_positive, invalid};
+
+/// Particles stored as parallel arrays (one per quantity), in an order the
+/// engine may change at any neighbour-list rebuild (it sorts them spatially).
+/// Each particle keeps a stable `id` (its insertion number) across re-sorts;
+/// use [`Particles::index_of`] to find where a particle is now.
+///
+/// ```
+/// use dem_core::Particles;
+/// use contact_laws::{Dim2, Vec2};
+/// let mut p = Particles::<Dim2>::new();
+/// let a = p.push(Vec2::new(0.0, 1.0), Vec2::zeros(), 0.5, 1.0)?;
+/// assert_eq!(p.len(), 1);
+/// assert_eq!(p.positions()[p.index_of(a).unwrap()], Vec2::new(0.0, 1.0));
+/// assert!(p.push(Vec2::zeros(), Vec2::zeros(), -1.0, 1.0).is_err());
+/// # Ok::<(), dem_core::DemError>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct Particles<S: Space> {
+    pub(crate) id: Vec<u32>,
+    pub(crate) position: Vec<S::Vector>,
+    pub(crate) velocity: Vec<S::Vector>,
+    pub(crate) angular_velocity: Vec<S::Angular>,
+    pub(crate) force: Vec<S::Vector>,
+    pub(crate) torque: Vec<S::Angular>,
+    pub(crate) radius: Vec<f64>,
+    pub(crate) mass: Vec<f64>,
+    pub(crate) inv_mass: Vec<f64>,
+    pub(crate) inv_inertia: Vec<f64>,
+    /// `index[id]` = current position in the arrays.
+    pub(crate) index: Vec<u32>,
+}
+
+impl<S: Space> Default for Particles<S> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<S: Space> Particles<S> {
+    /// No particles.
+    pub fn new() -> Self {
+        Self {
+            id: Vec::new(),
+            position: Vec::new(),
+            velocity: Vec::new(),
+            angular_velocity: Vec::new(),
+            force: Vec::new(),
+            torque: Vec::new(),
+            radius: Vec::new(),
+            mass: Vec::new(),
+            inv_mass: Vec::new(),
+            inv_inertia: Vec::new(),
+            index: Vec::new(),
+        }
+    }
+
+    /// Adds a particle (radius and mass finite and > 0, finite position and
+    /// velocity); returns its stable id. Its moment of inertia is that of a
+    /// uniform disk (2D) or sphere (3D).
+    pub fn push(
+        &mut self,
+        position: S::Vector,
+        velocity: S::Vector,
+        radius: f64,
+        mass: f64,
+    ) -> Result<u32, DemError> {
+        check_positive("radius", radius)?;
+        check_positive("mass", mass)?;
+        if !S::is_finite(&position) {
+            return Err(invalid("position", format!("{position:?}"), "finite"));
+        }
+        if !S::is_finite(&velocity) {
+            return Err(invalid("velocity", format!("{velocity:?}"), "finite"));
+        }
+        let id = u32::try_from(self.id.len())
+            .map_err(|_| invalid("particle count", self.id.len(), "< 2^32"))?;
+        self.index.push(id);
+        self.id.push(id);
+        self.position.push(position);
+        self.velocity.push(velocity);
+        self.angular_velocity.push(S::zero_angular());
+        self.force.push(S::zero());
+        self.torque.push(S::zero_angular());
+        self.radius.push(radius);
+        self.mass.push(mass);
+        self.inv_mass.push(1.0 / mass);
+        self.inv_inertia.push(1.0 / (S::INERTIA_FACTOR * mass * radius * radius));
+        Ok(id)
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.id.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.id.is_empty()
+    }
+
+    /// Current array index of the particle with stable id `id`.
+    pub fn index_of(&self, id: u32) -> Option<usize> {
+        self.index.get(id as usize).map(|&i| i as usize)
+    }
+
+    /// Stable ids, in array order.
+    pub fn ids(&self) -> &[u32] {
+        &self.id
+    }
+    /// Positions of the centres.
+    pub fn positions(&self) -> &[S::Vector] {
+        &self.position
+    }
+    /// Velocities.
+    pub fn velocities(&self) -> &[S::Vector] {
+        &self.velocity
+    }
+    /// Angular velocities (stay zero under laws without tangential force).
+    pub fn angular_velocities(&self) -> &[S::Angular] {
+        &self.angular_velocity
+    }
+    /// Contact forces from the last force evaluation (gravity excluded).
+    pub fn forces(&self) -> &[S::Vector] {
+        &self.force
+    }
+    /// Contact torques from the last force evaluation.
+    pub fn torques(&self) -> &[S::Angular] {
+        &self.torque
+    }
+    /// Radii.
+    pub fn radii(&self) -> &[f64] {
+        &self.radius
+    }
+    /// Masses.
+    pub fn masses(&self) -> &[f64] {
+        &self.mass
+    }
+    /// Moments of inertia about the centre (`½ m r²` disk, `⅖ m r²` sphere).
+    pub fn inertia(&self, index: usize) -> f64 {
+        1.0 / self.inv_inertia[index]
+    }
+    /// Mutable velocities.
+    pub fn velocities_mut(&mut self) -> &mut [S::Vector] {
+        &mut self.velocity
+    }
+    /// Mutable angular velocities.
+    pub fn angular_velocities_mut(&mut self) -> &mut [S::Angular] {
+        &mut self.angular_velocity
+    }
+    /// Mutable positions (a simulation owning these particles rebuilds its
+    /// neighbour list after any change made through it).
+    pub fn positions_mut(&mut self) -> &mut [S::Vector] {
+        &mut self.position
+    }
+
+    /// Reorders every array so that new index `k` holds old index `order[k]`.
+    pub(crate) fn permute(&mut self, order: &[u32]) {
+        fn apply<T: Copy>(v: &mut Vec<T>, order: &[u32]) {
+            let new: Vec<T> = order.iter().map(|&o| v[o as usize]).collect();
+            *v = new;
+        }
+        apply(&mut self.id, order);
+        apply(&mut self.position, order);
+        apply(&mut self.velocity, order);
+        apply(&mut self.angular_velocity, order);
+        apply(&mut self.force, order);
+        apply(&mut self.torque, order);
+        apply(&mut self.radius, order);
+        apply(&mut self.mass, order);
+        apply(&mut self.inv_mass, order);
+        apply(&mut self.inv_inertia, order);
+        for (k, &id) in self.id.iter().enumerate() {
+            self.index[id as usize] = k as u32;
+        }
+    }
+}

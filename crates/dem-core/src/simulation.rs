@@ -1,0 +1,466 @@
+//! The time loop: velocity Verlet over particles, walls and periodic axes.
+
+use std::ops::ControlFlow;
+
+use contact_laws::{ContactLaw, Space, pair_diameter};
+
+use crate::domain::Domain;
+use crate::error::{DemError, check_positive, invalid};
+use crate::forces::{OverlapPeak, Periods, State, drift_pass, gather_pass, pair_pass};
+use crate::neighbor::NeighborList;
+use crate::parallel::Parallelism;
+use crate::particles::Particles;
+
+/// Integration and neighbour-search settings.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Config<S: Space> {
+    /// Time step (> 0). Choose it as a fraction of the binary contact time
+    /// (`t_c/50` resolves restitution and force histories well).
+    pub dt: f64,
+    /// Gravitational acceleration (any finite vector).
+    pub gravity: S::Vector,
+    /// Verlet skin (> 0): pairs closer than `r_i + r_j + skin` are listed;
+    /// the list is rebuilt once some particle has moved more than `skin/2`.
+    pub skin: f64,
+    /// Stability limit: the run stops with [`DemError::Unstable`] when an
+    /// overlap exceeds this fraction of the smaller diameter of the pair (> 0).
+    pub max_overlap_ratio: f64,
+    /// Threads used (results do not depend on it).
+    pub parallelism: Parallelism,
+}
+
+impl<S: Space> Config<S> {
+    /// `dt` given; no gravity, skin 0.2, overlap limit 0.5, all cores.
+    pub fn new(dt: f64) -> Self {
+        Self {
+            dt,
+            gravity: S::zero(),
+            skin: 0.2,
+            max_overlap_ratio: 0.5,
+            parallelism: Parallelism::default(),
+        }
+    }
+
+    /// With gravity `g` (a vector).
+    pub fn with_gravity(mut self, gravity: S::Vector) -> Self {
+        self.gravity = gravity;
+        self
+    }
+
+    /// With a Verlet skin.
+    pub fn with_skin(mut self, skin: f64) -> Self {
+        self.skin = skin;
+        self
+    }
+
+    /// With a thread setting.
+    pub fn with_parallelism(mut self, parallelism: Parallelism) -> Self {
+        self.parallelism = parallelism;
+        self
+    }
+
+    fn validate(&self) -> Result<(), DemError> {
+        check_positive("dt", self.dt)?;
+        check_positive("skin", self.skin)?;
+        check_positive("max_overlap_ratio", self.max_overlap_ratio)?;
+        if !S::is_finite(&self.gravity) {
+            return Err(invalid("gravity", format!("{:?}", self.gravity), "finite"));
+        }
+        Ok(())
+    }
+}
+
+/// Counters of a simulation.
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct Stats {
+    /// Steps taken.
+    pub steps: u64,
+    /// Neighbour-list rebuilds (including the first).
+    pub rebuilds: u64,
+    /// Pairs in the current list.
+    pub listed_pairs: usize,
+    /// Largest overlap / smaller diameter in the last force evaluation.
+    pub max_overlap_ratio: f64,
+}
+
+/// A DEM simulation of particles under a contact law `L` in space `S`.
+///
+/// ```
+/// use contact_laws::{Contact, Dim2, Frictionless, Hookean, Undamped, Vec2};
+/// use dem_core::{Config, Domain, Particles, Simulation};
+/// let mut p = Particles::<Dim2>::new();
+/// p.push(Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), 0.5, 1.0)?;
+/// p.push(Vec2::new(1.5, 0.0), Vec2::new(-1.0, 0.0), 0.5, 1.0)?;
+/// let law = Contact::new(Hookean::new(1.0e3)?, Undamped, Frictionless);
+/// let mut sim = Simulation::new(p, law, Domain::open(), Config::new(1e-3))?;
+/// sim.run(2000, |_| std::ops::ControlFlow::Continue(()))?;
+/// // An elastic head-on collision swaps the velocities.
+/// let v = sim.particles().velocities()[sim.particles().index_of(0).unwrap()];
+/// assert!((v.x + 1.0).abs() < 1e-2);
+/// # Ok::<(), dem_core::DemError>(())
+/// ```
+pub struct Simulation<S: Space, L: ContactLaw<S>> {
+    particles: Particles<S>,
+    law: L,
+    domain: Domain<S>,
+    config: Config<S>,
+    pool: rayon::ThreadPool,
+    list: NeighborList<S, L::History>,
+    reference: Vec<S::Vector>,
+    periods: Periods,
+    step: u64,
+    time: f64,
+    max_overlap_ratio: f64,
+}
+
+impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
+    /// Sets up a simulation and evaluates the initial forces.
+    pub fn new(
+        particles: Particles<S>,
+        law: L,
+        domain: Domain<S>,
+        config: Config<S>,
+    ) -> Result<Self, DemError> {
+        config.validate()?;
+        let pool = config.parallelism.pool()?;
+        let mut periods = Periods { length: [0.0; 3], active: [false; 3] };
+        for k in 0..S::DIM {
+            if let Some((lo, hi)) = domain.periodic_bounds(k) {
+                periods.length[k] = hi - lo;
+                periods.active[k] = true;
+            }
+        }
+        let mut sim = Self {
+            particles,
+            law,
+            domain,
+            config,
+            pool,
+            list: NeighborList::empty(),
+            reference: Vec::new(),
+            periods,
+            step: 0,
+            time: 0.0,
+            max_overlap_ratio: 0.0,
+        };
+        sim.rebuild()?;
+        sim.evaluate_forces(false)?;
+        Ok(sim)
+    }
+
+    /// The particles (array order may change at every rebuild; use ids).
+    pub fn particles(&self) -> &Particles<S> {
+        &self.particles
+    }
+
+    /// Mutable access to the particles; the neighbour list is rebuilt and
+    /// forces re-evaluated when the returned guard is dropped.
+    pub fn particles_mut(&mut self) -> ParticlesGuard<'_, S, L> {
+        ParticlesGuard { sim: self }
+    }
+
+    /// The contact law.
+    pub fn law(&self) -> &L {
+        &self.law
+    }
+
+    /// The domain.
+    pub fn domain(&self) -> &Domain<S> {
+        &self.domain
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &Config<S> {
+        &self.config
+    }
+
+    /// Simulated time.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Steps taken.
+    pub fn step_count(&self) -> u64 {
+        self.step
+    }
+
+    /// Counters.
+    pub fn stats(&self) -> Stats {
+        Stats {
+            steps: self.step,
+            rebuilds: self.list.rebuilds,
+            listed_pairs: self.list.partners.len(),
+            max_overlap_ratio: self.max_overlap_ratio,
+        }
+    }
+
+    /// Sets gravity (e.g. to ramp it during preparation).
+    pub fn set_gravity(&mut self, gravity: S::Vector) -> Result<(), DemError> {
+        if !S::is_finite(&gravity) {
+            return Err(invalid("gravity", format!("{gravity:?}"), "finite"));
+        }
+        self.config.gravity = gravity;
+        Ok(())
+    }
+
+    /// Sets the time step (> 0).
+    pub fn set_dt(&mut self, dt: f64) -> Result<(), DemError> {
+        self.config.dt = check_positive("dt", dt)?;
+        Ok(())
+    }
+
+    /// Replaces the contact law's parameters (same type, so same history).
+    pub fn set_law(&mut self, law: L) {
+        self.law = law;
+    }
+
+    fn rebuild(&mut self) -> Result<(), DemError> {
+        self.list.rebuild(
+            &mut self.particles,
+            &self.domain,
+            self.config.skin,
+            L::TANGENTIAL,
+            &self.pool,
+        )?;
+        self.reference.clone_from(&self.particles.position);
+        Ok(())
+    }
+
+    /// Contact forces at the current positions, then (if `kick`) the closing
+    /// half kick.
+    fn evaluate_forces(&mut self, kick: bool) -> Result<(), DemError> {
+        let p = &mut self.particles;
+        let state = State {
+            position: &p.position,
+            velocity: &p.velocity,
+            angular_velocity: &p.angular_velocity,
+            radius: &p.radius,
+            mass: &p.mass,
+        };
+        let peak = if self.domain.any_periodic() {
+            pair_pass::<S, L, true>(
+                &self.law,
+                &state,
+                &mut p.force,
+                &mut p.torque,
+                &mut self.list,
+                &self.domain.walls,
+                self.periods,
+                self.config.dt,
+                &self.pool,
+            )
+        } else {
+            pair_pass::<S, L, false>(
+                &self.law,
+                &state,
+                &mut p.force,
+                &mut p.torque,
+                &mut self.list,
+                &self.domain.walls,
+                self.periods,
+                self.config.dt,
+                &self.pool,
+            )
+        };
+        let bad = gather_pass(
+            L::TANGENTIAL,
+            &self.list,
+            &mut p.force,
+            &mut p.torque,
+            &mut p.velocity,
+            &mut p.angular_velocity,
+            &p.inv_mass,
+            &p.inv_inertia,
+            self.config.gravity,
+            0.5 * self.config.dt,
+            kick,
+            &self.pool,
+        );
+        self.max_overlap_ratio = peak.ratio;
+        if let Some(i) = bad {
+            return Err(DemError::Unstable {
+                step: self.step,
+                time: self.time,
+                quantity: "force or velocity (not finite)",
+                value: f64::NAN,
+                limit: f64::MAX,
+                ids: vec![self.particles.id[i]],
+            });
+        }
+        if peak.ratio > self.config.max_overlap_ratio {
+            return Err(self.overlap_error(peak));
+        }
+        Ok(())
+    }
+
+    fn overlap_error(&self, peak: OverlapPeak) -> DemError {
+        let mut ids = vec![self.particles.id[peak.i]];
+        if let Some(j) = peak.j {
+            ids.push(self.particles.id[j]);
+        }
+        DemError::Unstable {
+            step: self.step,
+            time: self.time,
+            quantity: "overlap / smaller diameter",
+            value: peak.ratio,
+            limit: self.config.max_overlap_ratio,
+            ids,
+        }
+    }
+
+    /// One velocity-Verlet step.
+    pub fn step(&mut self) -> Result<(), DemError> {
+        let dt = self.config.dt;
+        let p = &mut self.particles;
+        let max_sq = drift_pass::<S>(
+            L::TANGENTIAL,
+            &mut p.position,
+            &mut p.velocity,
+            &mut p.angular_velocity,
+            &p.force,
+            &p.torque,
+            &self.reference,
+            &p.inv_mass,
+            &p.inv_inertia,
+            self.config.gravity,
+            dt,
+            &self.pool,
+        );
+        let half_skin = 0.5 * self.config.skin;
+        if !(max_sq <= half_skin * half_skin) {
+            self.rebuild()?;
+        }
+        self.step += 1;
+        self.time += dt;
+        self.evaluate_forces(true)
+    }
+
+    /// Runs up to `steps` steps, calling `observer` after each; the observer
+    /// may stop the run early with `ControlFlow::Break`. Returns the number
+    /// of steps taken; an instability stops the run with an error, leaving
+    /// the state of the failing step in place for inspection.
+    pub fn run(
+        &mut self,
+        steps: u64,
+        mut observer: impl FnMut(&Self) -> ControlFlow<()>,
+    ) -> Result<u64, DemError> {
+        for k in 0..steps {
+            self.step()?;
+            if observer(self).is_break() {
+                return Ok(k + 1);
+            }
+        }
+        Ok(steps)
+    }
+
+    /// Translational plus rotational kinetic energy.
+    pub fn kinetic_energy(&self) -> f64 {
+        let p = &self.particles;
+        let mut e = 0.0;
+        for i in 0..p.len() {
+            e += 0.5 * p.mass[i] * S::norm_squared(&p.velocity[i]);
+            if L::TANGENTIAL {
+                e += 0.5 * S::angular_norm_squared(&p.angular_velocity[i]) / p.inv_inertia[i];
+            }
+        }
+        e
+    }
+
+    /// Gravitational potential energy `−Σ m g·x`.
+    pub fn gravitational_energy(&self) -> f64 {
+        let p = &self.particles;
+        let g = self.config.gravity;
+        p.position.iter().zip(&p.mass).map(|(x, m)| -m * S::dot(&g, x)).sum()
+    }
+
+    /// Elastic energy stored in all contacts (pairs and walls).
+    pub fn elastic_energy(&self) -> f64 {
+        let p = &self.particles;
+        let l = &self.list;
+        let mut e = 0.0;
+        for i in 0..p.len() {
+            for k in l.offsets[i] as usize..l.offsets[i + 1] as usize {
+                let j = l.partners[k] as usize;
+                let d = self.domain.separation(&p.position[i], &p.position[j]);
+                let overlap = p.radius[i] + p.radius[j] - S::norm_squared(&d).sqrt();
+                if overlap > 0.0 {
+                    let dij = pair_diameter(p.radius[i], p.radius[j]);
+                    e += self.law.elastic_energy(overlap, dij, &l.history[k]);
+                }
+            }
+            for k in l.wall_offsets[i] as usize..l.wall_offsets[i + 1] as usize {
+                let wall = &self.domain.walls[l.wall_ids[k] as usize];
+                let overlap = p.radius[i] - wall.distance(&p.position[i]);
+                if overlap > 0.0 {
+                    e += self.law.elastic_energy(overlap, 4.0 * p.radius[i], &l.wall_history[k]);
+                }
+            }
+        }
+        e
+    }
+
+    /// Kinetic + gravitational + elastic energy.
+    pub fn total_energy(&self) -> f64 {
+        self.kinetic_energy() + self.gravitational_energy() + self.elastic_energy()
+    }
+
+    /// Number of touching contacts (pairs and walls) at the current positions.
+    pub fn contact_count(&self) -> usize {
+        let p = &self.particles;
+        let l = &self.list;
+        let mut c = 0;
+        for i in 0..p.len() {
+            for k in l.offsets[i] as usize..l.offsets[i + 1] as usize {
+                let j = l.partners[k] as usize;
+                let d = self.domain.separation(&p.position[i], &p.position[j]);
+                let s = p.radius[i] + p.radius[j];
+                if S::norm_squared(&d) < s * s {
+                    c += 1;
+                }
+            }
+            for k in l.wall_offsets[i] as usize..l.wall_offsets[i + 1] as usize {
+                let wall = &self.domain.walls[l.wall_ids[k] as usize];
+                if wall.distance(&p.position[i]) < p.radius[i] {
+                    c += 1;
+                }
+            }
+        }
+        c
+    }
+
+    /// Takes the particles back out.
+    pub fn into_particles(self) -> Particles<S> {
+        self.particles
+    }
+}
+
+/// Mutable access to a simulation's particles; on drop the neighbour list
+/// is rebuilt and forces re-evaluated (errors then surface at the next step).
+pub struct ParticlesGuard<'a, S: Space, L: ContactLaw<S>> {
+    sim: &'a mut Simulation<S, L>,
+}
+
+impl<S: Space, L: ContactLaw<S>> std::ops::Deref for ParticlesGuard<'_, S, L> {
+    type Target = Particles<S>;
+    fn deref(&self) -> &Particles<S> {
+        &self.sim.particles
+    }
+}
+
+impl<S: Space, L: ContactLaw<S>> std::ops::DerefMut for ParticlesGuard<'_, S, L> {
+    fn deref_mut(&mut self) -> &mut Particles<S> {
+        &mut self.sim.particles
+    }
+}
+
+impl<S: Space, L: ContactLaw<S>> Drop for ParticlesGuard<'_, S, L> {
+    fn drop(&mut self) {
+        // Force a rebuild at the next step by invalidating the reference,
+        // and refresh forces now so the next kick uses them.
+        if self.sim.rebuild().is_ok() {
+            let _ = self.sim.evaluate_forces(false);
+        } else {
+            self.sim.reference.iter_mut().for_each(|r| *r = S::from_fn(|_| f64::NAN));
+        }
+    }
+}
