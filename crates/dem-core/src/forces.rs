@@ -1,5 +1,14 @@
 //! The force pass and the gather pass.
 //!
+//! Time stepping is velocity Verlet with a *predicted* velocity for the
+//! velocity-dependent (dissipative) forces: the drift pass stores
+//! `ṽ = v_{n+½} + ½ dt a_n` (the first-order extrapolation of `v_{n+1}`),
+//! forces are evaluated with `x_{n+1}` and `ṽ`, and the gather pass completes
+//! `v_{n+1} = v_{n+½} + ½ dt a_{n+1} = ṽ + ½ dt (a_{n+1} − a_n)`. Damping
+//! evaluated with the half-step velocity `v_{n+½}` (LAMMPS's choice) lags by
+//! `½ dt` and makes an O(γ dt) error in the dissipated energy; the prediction
+//! makes it O(dt²).
+//!
 //! Pass 1 walks the half list by owner in fixed chunks: each owner sums its
 //! own pair and wall forces in list order and writes the reaction on each
 //! partner into a per-pair slot. Pass 2 adds, for each particle, the
@@ -80,20 +89,20 @@ struct Chunk<'a, S: Space, H> {
 pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
     law: &L,
     state: &State<'_, S>,
-    force: &mut [S::Vector],
-    torque: &mut [S::Angular],
+    owner_force: &mut [S::Vector],
+    owner_torque: &mut [S::Angular],
     list: &mut NeighborList<S, L::History>,
     walls: &[Wall<S>],
     periods: Periods,
     dt: f64,
     pool: &rayon::ThreadPool,
 ) -> OverlapPeak {
-    let n = force.len();
+    let n = owner_force.len();
     let rot = L::TANGENTIAL;
     // Split every mutable array at the same fixed chunk boundaries.
     let mut chunks: Vec<Chunk<'_, S, L::History>> = Vec::with_capacity(n.div_ceil(CHUNK));
     {
-        let (mut f, mut t) = (force, torque);
+        let (mut f, mut t) = (owner_force, owner_torque);
         let mut r = list.reaction.as_mut_slice();
         let mut rt = list.reaction_torque.as_mut_slice();
         let mut h = list.history.as_mut_slice();
@@ -104,7 +113,7 @@ pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
             let (pa, pb) = (list.offsets[a] as usize, list.offsets[b] as usize);
             let (wa, wb) = (list.wall_offsets[a] as usize, list.wall_offsets[b] as usize);
             let (f1, f2) = std::mem::take(&mut f).split_at_mut(b - a);
-            let (t1, t2) = std::mem::take(&mut t).split_at_mut(b - a);
+            let (t1, t2) = std::mem::take(&mut t).split_at_mut(if rot { b - a } else { 0 });
             let (r1, r2) = std::mem::take(&mut r).split_at_mut(pb - pa);
             let (rt1, rt2) = std::mem::take(&mut rt).split_at_mut(if rot { pb - pa } else { 0 });
             let (h1, h2) = std::mem::take(&mut h).split_at_mut(pb - pa);
@@ -222,20 +231,22 @@ pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
     })
 }
 
-/// Pass 2: adds the reactions, then (if `kick`) the closing half kick
-/// `v += ½ dt (F/m + g)`, `ω += ½ dt τ/I`. Returns the first particle whose
-/// force or velocity is not finite.
+/// Pass 2: total force = owner sum + reactions (in pair order); then, if
+/// `kick`, the velocity completion `v = ṽ + ½ dt (F_new − F_old)/m` (and the
+/// same for spin). Returns the first particle whose force or velocity is not
+/// finite.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn gather_pass<S: Space, H: Send + Sync>(
     rot: bool,
     list: &NeighborList<S, H>,
+    owner_force: &[S::Vector],
+    owner_torque: &[S::Angular],
     force: &mut [S::Vector],
     torque: &mut [S::Angular],
     velocity: &mut [S::Vector],
     angular_velocity: &mut [S::Angular],
     inv_mass: &[f64],
     inv_inertia: &[f64],
-    gravity: S::Vector,
     half_dt: f64,
     kick: bool,
     pool: &rayon::ThreadPool,
@@ -256,23 +267,24 @@ pub(crate) fn gather_pass<S: Space, H: Send + Sync>(
                 let mut bad = None;
                 for li in 0..f.len() {
                     let i = base + li;
-                    let mut fi = f[li];
-                    for &k in &rev[ro[i] as usize..ro[i + 1] as usize] {
+                    let pairs = &rev[ro[i] as usize..ro[i + 1] as usize];
+                    let mut fi = owner_force[i];
+                    for &k in pairs {
                         fi += reaction[k as usize];
                     }
-                    f[li] = fi;
                     if kick {
-                        v[li] += (fi * inv_mass[i] + gravity) * half_dt;
+                        v[li] += (fi - f[li]) * (inv_mass[i] * half_dt);
                     }
+                    f[li] = fi;
                     if rot {
-                        let mut ti = t[li];
-                        for &k in &rev[ro[i] as usize..ro[i + 1] as usize] {
+                        let mut ti = owner_torque[i];
+                        for &k in pairs {
                             ti += reaction_torque[k as usize];
                         }
-                        t[li] = ti;
                         if kick {
-                            w[li] += ti * (inv_inertia[i] * half_dt);
+                            w[li] += (ti - t[li]) * (inv_inertia[i] * half_dt);
                         }
+                        t[li] = ti;
                         if bad.is_none() && !S::angular_is_finite(&w[li]) {
                             bad = Some(i);
                         }
@@ -287,9 +299,10 @@ pub(crate) fn gather_pass<S: Space, H: Send + Sync>(
     })
 }
 
-/// Opening half of velocity Verlet: `v += ½ dt (F/m + g)`, `x += dt v`
-/// (and `ω += ½ dt τ/I`). Returns the largest squared displacement since the
-/// last rebuild.
+/// Opening half of velocity Verlet: `v_{n+½} = v_n + ½ dt a_n`,
+/// `x += dt v_{n+½}`, then stores the predicted `ṽ = v_{n+½} + ½ dt a_n`
+/// (same for spin). Returns the largest squared displacement since the last
+/// rebuild.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn drift_pass<S: Space>(
     rot: bool,
@@ -317,11 +330,12 @@ pub(crate) fn drift_pass<S: Space>(
                 let mut max_sq: f64 = 0.0;
                 for li in 0..x.len() {
                     let i = base + li;
-                    let vi = v[li] + (force[i] * inv_mass[i] + gravity) * half;
-                    v[li] = vi;
-                    x[li] += vi * dt;
+                    let kick = (force[i] * inv_mass[i] + gravity) * half;
+                    let v_half = v[li] + kick;
+                    x[li] += v_half * dt;
+                    v[li] = v_half + kick;
                     if rot {
-                        w[li] += torque[i] * (inv_inertia[i] * half);
+                        w[li] += torque[i] * (inv_inertia[i] * dt);
                     }
                     max_sq = max_sq.max(S::norm_squared(&(x[li] - reference[i])));
                 }

@@ -42,7 +42,7 @@ pub mod parallel;
 pub mod particles;
 pub mod simulation;
 
-pub use contact_laws::{Angular, Dim2, Dim3, Space, Vec2, Vec3, Vector};
+pub use contact_laws::{self, Angular, ContactLaw, Dim2, Dim3, Space, Vec2, Vec3, Vector};
 pub use domain::{Domain, Wall};
 pub use error::DemError;
 pub use parallel::Parallelism;

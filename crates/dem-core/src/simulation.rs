@@ -111,6 +111,11 @@ pub struct Simulation<S: Space, L: ContactLaw<S>> {
     step: u64,
     time: f64,
     max_overlap_ratio: f64,
+    /// Set when the list must be rebuilt before the next force evaluation.
+    stale: bool,
+    /// Owner-summed forces and torques of the force pass (scratch).
+    owner_force: Vec<S::Vector>,
+    owner_torque: Vec<S::Angular>,
 }
 
 impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
@@ -142,6 +147,9 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             step: 0,
             time: 0.0,
             max_overlap_ratio: 0.0,
+            stale: false,
+            owner_force: Vec::new(),
+            owner_torque: Vec::new(),
         };
         sim.rebuild()?;
         sim.evaluate_forces(false)?;
@@ -153,8 +161,8 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
         &self.particles
     }
 
-    /// Mutable access to the particles; the neighbour list is rebuilt and
-    /// forces re-evaluated when the returned guard is dropped.
+    /// Mutable access to the particles; the neighbour list is rebuilt when
+    /// the returned guard is dropped (see [`ParticlesGuard`]).
     pub fn particles_mut(&mut self) -> ParticlesGuard<'_, S, L> {
         ParticlesGuard { sim: self }
     }
@@ -223,6 +231,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             &self.pool,
         )?;
         self.reference.clone_from(&self.particles.position);
+        self.stale = false;
         Ok(())
     }
 
@@ -230,6 +239,8 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
     /// half kick.
     fn evaluate_forces(&mut self, kick: bool) -> Result<(), DemError> {
         let p = &mut self.particles;
+        self.owner_force.resize(p.len(), S::zero());
+        self.owner_torque.resize(if L::TANGENTIAL { p.len() } else { 0 }, S::zero_angular());
         let state = State {
             position: &p.position,
             velocity: &p.velocity,
@@ -241,8 +252,8 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             pair_pass::<S, L, true>(
                 &self.law,
                 &state,
-                &mut p.force,
-                &mut p.torque,
+                &mut self.owner_force,
+                &mut self.owner_torque,
                 &mut self.list,
                 &self.domain.walls,
                 self.periods,
@@ -253,8 +264,8 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             pair_pass::<S, L, false>(
                 &self.law,
                 &state,
-                &mut p.force,
-                &mut p.torque,
+                &mut self.owner_force,
+                &mut self.owner_torque,
                 &mut self.list,
                 &self.domain.walls,
                 self.periods,
@@ -265,13 +276,14 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
         let bad = gather_pass(
             L::TANGENTIAL,
             &self.list,
+            &self.owner_force,
+            &self.owner_torque,
             &mut p.force,
             &mut p.torque,
             &mut p.velocity,
             &mut p.angular_velocity,
             &p.inv_mass,
             &p.inv_inertia,
-            self.config.gravity,
             0.5 * self.config.dt,
             kick,
             &self.pool,
@@ -327,7 +339,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             &self.pool,
         );
         let half_skin = 0.5 * self.config.skin;
-        if !(max_sq <= half_skin * half_skin) {
+        if self.stale || !(max_sq <= half_skin * half_skin) {
             self.rebuild()?;
         }
         self.step += 1;
@@ -434,8 +446,11 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
     }
 }
 
-/// Mutable access to a simulation's particles; on drop the neighbour list
-/// is rebuilt and forces re-evaluated (errors then surface at the next step).
+/// Mutable access to a simulation's particles; on drop the particles are
+/// re-sorted and the neighbour list rebuilt. Forces are *not* re-evaluated
+/// (that would advance the tangential springs a second time at the same
+/// instant): the next step's opening half kick uses the forces of the last
+/// evaluation.
 pub struct ParticlesGuard<'a, S: Space, L: ContactLaw<S>> {
     sim: &'a mut Simulation<S, L>,
 }
@@ -455,12 +470,10 @@ impl<S: Space, L: ContactLaw<S>> std::ops::DerefMut for ParticlesGuard<'_, S, L>
 
 impl<S: Space, L: ContactLaw<S>> Drop for ParticlesGuard<'_, S, L> {
     fn drop(&mut self) {
-        // Force a rebuild at the next step by invalidating the reference,
-        // and refresh forces now so the next kick uses them.
-        if self.sim.rebuild().is_ok() {
-            let _ = self.sim.evaluate_forces(false);
-        } else {
-            self.sim.reference.iter_mut().for_each(|r| *r = S::from_fn(|_| f64::NAN));
+        if self.sim.rebuild().is_err() {
+            // Could not rebuild now (e.g. a periodic box too small): the
+            // next step tries again and reports the error.
+            self.sim.stale = true;
         }
     }
 }
