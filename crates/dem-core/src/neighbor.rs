@@ -355,3 +355,89 @@ struct OldLists<H> {
     wall_ids: Vec<u32>,
     wall_history: Vec<H>,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::domain::Wall;
+    use crate::parallel::Parallelism;
+    use contact_laws::{Dim3, Vec3};
+
+    /// History entries follow their pair (by ids) through moves, re-sorts
+    /// and rebuilds; new pairs start from the default.
+    #[test]
+    fn history_follows_pairs_across_rebuilds() {
+        let pool = Parallelism::Threads(2).pool().unwrap();
+        let mut p = Particles::<Dim3>::new();
+        // A jittered 14³ lattice, spacing just above one diameter.
+        let mut seed = 12345u64;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for k in 0..14usize.pow(3) {
+            let (a, b, c) = (k % 14, (k / 14) % 14, k / 196);
+            let x = Vec3::new(a as f64 + 0.1 * rnd(), b as f64 + 0.1 * rnd(), c as f64 + 0.5 + 0.1 * rnd());
+            p.push(x, Vec3::zeros(), 0.5, 1.0).unwrap();
+        }
+        let domain = Domain::open().with_wall(Wall::<Dim3>::axis(2, 0.0, true).unwrap());
+        let mut list = NeighborList::<Dim3, (u32, u32)>::empty();
+        list.rebuild(&mut p, &domain, 0.3, false, &pool).unwrap();
+        // Tag every pair and wall entry with its ids.
+        let tag = |list: &mut NeighborList<Dim3, (u32, u32)>, p: &Particles<Dim3>| {
+            for i in 0..p.len() {
+                for k in list.offsets[i] as usize..list.offsets[i + 1] as usize {
+                    list.history[k] = (p.id[i], p.id[list.partners[k] as usize]);
+                }
+                for k in list.wall_offsets[i] as usize..list.wall_offsets[i + 1] as usize {
+                    list.wall_history[k] = (p.id[i], 1000 + list.wall_ids[k]);
+                }
+            }
+        };
+        tag(&mut list, &p);
+        let before = list.partners.len();
+        for round in 0..3 {
+            // Move every particle a little (a different cell order results).
+            for x in p.position.iter_mut() {
+                *x += Vec3::new(0.2 * rnd(), 0.2 * rnd(), 0.2 * rnd());
+            }
+            list.rebuild(&mut p, &domain, 0.3, false, &pool).unwrap();
+            let (mut carried, mut fresh) = (0, 0);
+            for i in 0..p.len() {
+                assert!(list.offsets[i + 1] >= list.offsets[i]);
+                for k in list.offsets[i] as usize..list.offsets[i + 1] as usize {
+                    let j = list.partners[k] as usize;
+                    assert!(p.id[i] < p.id[j], "owner must be the lower id");
+                    let h = list.history[k];
+                    if h == (0, 0) {
+                        fresh += 1;
+                    } else {
+                        assert_eq!(h, (p.id[i], p.id[j]), "round {round}");
+                        carried += 1;
+                    }
+                }
+                for k in list.wall_offsets[i] as usize..list.wall_offsets[i + 1] as usize {
+                    let h = list.wall_history[k];
+                    assert!(h == (0, 0) || h == (p.id[i], 1000 + list.wall_ids[k]));
+                }
+            }
+            assert!(carried > before / 2, "round {round}: only {carried} carried");
+            assert!(fresh > 0, "round {round}: the moves should create new pairs");
+            tag(&mut list, &p);
+        }
+        // The reverse index lists each pair once, under its partner.
+        let mut seen = vec![false; list.partners.len()];
+        for j in 0..p.len() {
+            for &k in &list.reverse[list.reverse_offsets[j] as usize..list.reverse_offsets[j + 1] as usize] {
+                assert_eq!(list.partners[k as usize] as usize, j);
+                assert!(!seen[k as usize]);
+                seen[k as usize] = true;
+            }
+        }
+        assert!(seen.iter().all(|&s| s));
+        // Particles are sorted by cell: ids map back to indices.
+        for (i, &id) in p.id.iter().enumerate() {
+            assert_eq!(p.index[id as usize] as usize, i);
+        }
+    }
+}
