@@ -34,11 +34,12 @@ fn excessive_initial_overlap_is_reported_with_ids() {
 
 #[test]
 fn a_timestep_far_too_large_stops_the_run_instead_of_exploding() {
-    // t_c = π sqrt(m_eff/k) ≈ 0.22; dt = t_c/2 and a fast approach drive the
+    // t_c = π sqrt(m_eff/k) ≈ 0.22; dt = t_c/2 and a fast approach (v·dt = 0.2 d
+    // per step, so the pair cannot tunnel through unseen) drive the
     // pair through each other: the monitor must stop it at the step where
     // the overlap passes half a diameter, with the state left in place.
     let cfg = Config::new(0.11).with_parallelism(Parallelism::Sequential);
-    let mut sim = Simulation::new(pair(0.1, 20.0), law(), Domain::open(), cfg).unwrap();
+    let mut sim = Simulation::new(pair(0.1, 2.0), law(), Domain::open(), cfg).unwrap();
     let err = sim.run(1000, |_| ControlFlow::Continue(())).unwrap_err();
     let DemError::Unstable { step, value, limit, .. } = err else { panic!("{err:?}") };
     assert!(value > limit);
