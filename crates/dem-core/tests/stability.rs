@@ -34,12 +34,20 @@ fn excessive_initial_overlap_is_reported_with_ids() {
 
 #[test]
 fn a_timestep_far_too_large_stops_the_run_instead_of_exploding() {
-    // t_c = π sqrt(m_eff/k) ≈ 0.22; dt = t_c/2 and a fast approach (v·dt = 0.2 d
-    // per step, so the pair cannot tunnel through unseen) drive the
-    // pair through each other: the monitor must stop it at the step where
-    // the overlap passes half a diameter, with the state left in place.
-    let cfg = Config::new(0.11).with_parallelism(Parallelism::Sequential);
-    let mut sim = Simulation::new(pair(0.1, 2.0), law(), Domain::open(), cfg).unwrap();
+    // A compressed periodic chain of 10 grains (spacing 0.95 d, so every
+    // grain touches both neighbours) with slightly perturbed velocities. The
+    // chain's fastest mode has ω = 2 sqrt(k/m) = 20; dt = 0.2 gives ω dt = 4,
+    // past velocity Verlet's stability limit of 2, so the perturbation grows
+    // exponentially. The monitor must stop the run at the step where an
+    // overlap passes half a diameter, with that step's finite state in place.
+    let mut p = Particles::<Dim2>::new();
+    for k in 0..10 {
+        let v = if k % 2 == 0 { 1e-3 } else { -1e-3 };
+        p.push(Vec2::new(0.95 * k as f64, 0.0), Vec2::new(v, 0.0), 0.5, 1.0).unwrap();
+    }
+    let domain = Domain::open().with_periodic(0, 0.0, 9.5).unwrap();
+    let cfg = Config::new(0.2).with_parallelism(Parallelism::Sequential);
+    let mut sim = Simulation::new(p, law(), domain, cfg).unwrap();
     let err = sim.run(1000, |_| ControlFlow::Continue(())).unwrap_err();
     let DemError::Unstable { step, value, limit, .. } = err else { panic!("{err:?}") };
     assert!(value > limit);
