@@ -41,7 +41,11 @@ pub struct Contact<N, D, T> {
 impl<N, D, T> Contact<N, D, T> {
     /// Composes the three parts.
     pub const fn new(normal: N, damping: D, tangential: T) -> Self {
-        Self { normal, damping, tangential }
+        Self {
+            normal,
+            damping,
+            tangential,
+        }
     }
 }
 
@@ -57,7 +61,9 @@ where
 
     #[inline(always)]
     fn force(&self, c: &ContactInput<S>, history: &mut T::History) -> ContactForce<S> {
-        let kn = self.normal.secant_stiffness::<S>(c.overlap, c.pair_diameter);
+        let kn = self
+            .normal
+            .secant_stiffness::<S>(c.overlap, c.pair_diameter);
         let v_n = S::dot(&c.relative_velocity, &c.normal);
         let f_n = kn * c.overlap + self.damping.force(v_n, c.effective_mass);
         let tangential = if T::ACTIVE {
@@ -73,7 +79,10 @@ where
         } else {
             S::zero()
         };
-        ContactForce { normal: f_n, tangential }
+        ContactForce {
+            normal: f_n,
+            tangential,
+        }
     }
 
     fn elastic_energy(&self, overlap: f64, pair_diameter: f64, history: &T::History) -> f64 {

@@ -51,14 +51,20 @@ fn restitution_in_range(e: f64) -> Result<f64, ParameterError> {
     if e.is_finite() && e > 0.0 && e <= 1.0 {
         Ok(e)
     } else {
-        Err(ParameterError { field: "restitution", value: e, allowed: "finite and in (0, 1]" })
+        Err(ParameterError {
+            field: "restitution",
+            value: e,
+            allowed: "finite and in (0, 1]",
+        })
     }
 }
 
 impl Viscous {
     /// Viscous damping with rate `gamma_n` (finite, ≥ 0).
     pub fn new(gamma_n: f64) -> Result<Self, ParameterError> {
-        Ok(Self { gamma_n: non_negative("gamma_n", gamma_n)? })
+        Ok(Self {
+            gamma_n: non_negative("gamma_n", gamma_n)?,
+        })
     }
 
     /// The `γ_n` that gives restitution `e` to a linear spring-dashpot pair of
@@ -79,7 +85,9 @@ impl Viscous {
         let m = crate::error::positive("effective_mass", effective_mass)?;
         let omega0 = (k / m).sqrt();
         let l = -e.ln();
-        Ok(Self { gamma_n: 2.0 * omega0 * l / (core::f64::consts::PI.powi(2) + l * l).sqrt() })
+        Ok(Self {
+            gamma_n: 2.0 * omega0 * l / (core::f64::consts::PI.powi(2) + l * l).sqrt(),
+        })
     }
 
     /// [`Viscous::from_restitution_linear`] for a [`Hookean`] law and a pair
@@ -154,7 +162,9 @@ impl Viscous {
                 hi = mid;
             }
         }
-        Ok(Self { gamma_n: 0.5 * (lo + hi) })
+        Ok(Self {
+            gamma_n: 0.5 * (lo + hi),
+        })
     }
 }
 
@@ -196,15 +206,25 @@ pub fn collision_restitution<S: Space, N: NormalLaw>(
     let h = ts / 4000.0;
     // State (δ, u = δ'); the normal velocity of i relative to j is −u.
     let acc = |delta: f64, u: f64| {
-        let fel = if delta > 0.0 { law.force::<S>(delta, d) } else { 0.0 };
+        let fel = if delta > 0.0 {
+            law.force::<S>(delta, d)
+        } else {
+            0.0
+        };
         (-fel - damping.force(-u, m)) / m
     };
     let (mut delta, mut u) = (0.0_f64, v0);
     let max_steps = 200 * 4000;
     for _ in 0..max_steps {
         let (k1x, k1v) = (u, acc(delta, u));
-        let (k2x, k2v) = (u + 0.5 * h * k1v, acc(delta + 0.5 * h * k1x, u + 0.5 * h * k1v));
-        let (k3x, k3v) = (u + 0.5 * h * k2v, acc(delta + 0.5 * h * k2x, u + 0.5 * h * k2v));
+        let (k2x, k2v) = (
+            u + 0.5 * h * k1v,
+            acc(delta + 0.5 * h * k1x, u + 0.5 * h * k1v),
+        );
+        let (k3x, k3v) = (
+            u + 0.5 * h * k2v,
+            acc(delta + 0.5 * h * k2x, u + 0.5 * h * k2v),
+        );
         let (k4x, k4v) = (u + h * k3v, acc(delta + h * k3x, u + h * k3v));
         let nd = delta + h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
         let nu = u + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);

@@ -17,7 +17,11 @@ pub(crate) fn positive(field: &'static str, value: f64) -> Result<f64, Parameter
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(ParameterError { field, value, allowed: "finite and > 0" })
+        Err(ParameterError {
+            field,
+            value,
+            allowed: "finite and > 0",
+        })
     }
 }
 
@@ -26,6 +30,10 @@ pub(crate) fn non_negative(field: &'static str, value: f64) -> Result<f64, Param
     if value.is_finite() && value >= 0.0 {
         Ok(value)
     } else {
-        Err(ParameterError { field, value, allowed: "finite and >= 0" })
+        Err(ParameterError {
+            field,
+            value,
+            allowed: "finite and >= 0",
+        })
     }
 }

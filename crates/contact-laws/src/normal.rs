@@ -46,7 +46,9 @@ pub struct Hookean {
 impl Hookean {
     /// A Hookean law; `modulus` must be finite and > 0.
     pub fn new(modulus: f64) -> Result<Self, ParameterError> {
-        Ok(Self { modulus: positive("modulus", modulus)? })
+        Ok(Self {
+            modulus: positive("modulus", modulus)?,
+        })
     }
 
     /// The linear spring constant `k = f/δ` for a pair of diameter `d_ij`.
@@ -87,7 +89,9 @@ pub struct Hertzian {
 impl Hertzian {
     /// A Hertzian law; `modulus` must be finite and > 0.
     pub fn new(modulus: f64) -> Result<Self, ParameterError> {
-        Ok(Self { modulus: positive("modulus", modulus)? })
+        Ok(Self {
+            modulus: positive("modulus", modulus)?,
+        })
     }
 }
 
@@ -125,7 +129,10 @@ pub struct PowerLaw {
 impl PowerLaw {
     /// A power law; `modulus` and `alpha` must be finite and > 0.
     pub fn new(modulus: f64, alpha: f64) -> Result<Self, ParameterError> {
-        Ok(Self { modulus: positive("modulus", modulus)?, alpha: positive("alpha", alpha)? })
+        Ok(Self {
+            modulus: positive("modulus", modulus)?,
+            alpha: positive("alpha", alpha)?,
+        })
     }
 }
 

@@ -113,7 +113,12 @@ pub fn pair_forces<S: Space, L: ContactLaw<S>>(
     } else {
         (S::zero_angular(), S::zero_angular())
     };
-    Some(PairForces { force, torque_i, torque_j, overlap })
+    Some(PairForces {
+        force,
+        torque_i,
+        torque_j,
+        overlap,
+    })
 }
 
 /// Forces and torque on a body touching a fixed wall.
@@ -169,5 +174,9 @@ pub fn wall_forces<S: Space, L: ContactLaw<S>>(
     } else {
         S::zero_angular()
     };
-    Some(WallForces { force, torque, overlap })
+    Some(WallForces {
+        force,
+        torque,
+        overlap,
+    })
 }

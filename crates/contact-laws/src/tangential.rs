@@ -78,7 +78,9 @@ pub struct TangentialSpring<S: Space> {
 
 impl<S: Space> Default for TangentialSpring<S> {
     fn default() -> Self {
-        Self { displacement: S::zero() }
+        Self {
+            displacement: S::zero(),
+        }
     }
 }
 

@@ -25,7 +25,17 @@ fn vec2() -> impl Strategy<Value = Vec2> {
 
 /// A touching 3D pair: direction, radii, overlap fraction, speeds.
 fn pair3() -> impl Strategy<Value = PairState<Dim3>> {
-    (vec3(), 0.2..2.0f64, 0.2..2.0f64, 0.0001..0.99f64, vec3(), vec3(), vec3(), vec3(), 0.1..5.0f64)
+    (
+        vec3(),
+        0.2..2.0f64,
+        0.2..2.0f64,
+        0.0001..0.99f64,
+        vec3(),
+        vec3(),
+        vec3(),
+        vec3(),
+        0.1..5.0f64,
+    )
         .prop_filter("non-degenerate direction", |t| t.0.norm() > 1e-3)
         .prop_map(|(dir, ri, rj, frac, vi, vj, wi, wj, m)| {
             let n = dir.normalize();
@@ -42,7 +52,17 @@ fn pair3() -> impl Strategy<Value = PairState<Dim3>> {
 }
 
 fn pair2() -> impl Strategy<Value = PairState<Dim2>> {
-    (vec2(), 0.2..2.0f64, 0.2..2.0f64, 0.0001..0.99f64, vec2(), vec2(), -3.0..3.0f64, -3.0..3.0f64, 0.1..5.0f64)
+    (
+        vec2(),
+        0.2..2.0f64,
+        0.2..2.0f64,
+        0.0001..0.99f64,
+        vec2(),
+        vec2(),
+        -3.0..3.0f64,
+        -3.0..3.0f64,
+        0.1..5.0f64,
+    )
         .prop_filter("non-degenerate direction", |t| t.0.norm() > 1e-3)
         .prop_map(|(dir, ri, rj, frac, vi, vj, wi, wj, m)| {
             let n = dir.normalize();
@@ -297,7 +317,10 @@ proptest! {
 
 #[test]
 fn frictionless_has_no_history() {
-    assert_eq!(std::mem::size_of::<<HookeanFrictionless as ContactLaw<Dim3>>::History>(), 0);
+    assert_eq!(
+        std::mem::size_of::<<HookeanFrictionless as ContactLaw<Dim3>>::History>(),
+        0
+    );
     const { assert!(!<HookeanFrictionless as ContactLaw<Dim2>>::TANGENTIAL) };
     const { assert!(<HertzianFrictional as ContactLaw<Dim3>>::TANGENTIAL) };
 }
@@ -311,6 +334,16 @@ fn parameters_are_validated() {
     assert_eq!(PowerLaw::new(1.0, 0.0).unwrap_err().field, "alpha");
     assert_eq!(CundallStrack::new(-0.1).unwrap_err().field, "mu");
     assert_eq!(Viscous::new(f64::INFINITY).unwrap_err().field, "gamma_n");
-    assert_eq!(Viscous::from_restitution_linear(0.0, 1.0, 1.0).unwrap_err().field, "restitution");
-    assert_eq!(Viscous::from_restitution_linear(1.5, 1.0, 1.0).unwrap_err().field, "restitution");
+    assert_eq!(
+        Viscous::from_restitution_linear(0.0, 1.0, 1.0)
+            .unwrap_err()
+            .field,
+        "restitution"
+    );
+    assert_eq!(
+        Viscous::from_restitution_linear(1.5, 1.0, 1.0)
+            .unwrap_err()
+            .field,
+        "restitution"
+    );
 }

@@ -18,10 +18,17 @@ impl<S: Space> Wall<S> {
     /// must be finite and non-zero).
     pub fn new(point: S::Vector, normal: S::Vector) -> Result<Self, DemError> {
         let n2 = S::norm_squared(&normal);
-        if !(n2.is_finite() && n2 > 0.0) || !S::is_finite(&point) {
-            return Err(invalid("wall", format!("{point:?}, {normal:?}"), "a finite point and a finite non-zero normal"));
+        if !(n2.is_finite() && n2 > 0.0 && S::is_finite(&point)) {
+            return Err(invalid(
+                "wall",
+                format!("{point:?}, {normal:?}"),
+                "a finite point and a finite non-zero normal",
+            ));
         }
-        Ok(Self { point, normal: normal * (1.0 / n2.sqrt()) })
+        Ok(Self {
+            point,
+            normal: normal * (1.0 / n2.sqrt()),
+        })
     }
 
     /// The wall `x_axis = value` with normal `+e_axis` (`upward = true`) or `−e_axis`.
@@ -59,7 +66,10 @@ impl<S: Space> Default for Domain<S> {
 impl<S: Space> Domain<S> {
     /// No walls, no periodic axes.
     pub fn open() -> Self {
-        Self { walls: Vec::new(), periodic: [None; 3] }
+        Self {
+            walls: Vec::new(),
+            periodic: [None; 3],
+        }
     }
 
     /// A container: a bottom wall at `lower[last]` and, in each horizontal
@@ -89,7 +99,9 @@ impl<S: Space> Domain<S> {
                 if !(lo.is_finite() && hi.is_finite() && hi > lo) {
                     return Err(invalid("container width", hi - lo, "finite and > 0"));
                 }
-                d = d.with_wall(Wall::axis(k, lo, true)?).with_wall(Wall::axis(k, hi, false)?);
+                d = d
+                    .with_wall(Wall::axis(k, lo, true)?)
+                    .with_wall(Wall::axis(k, hi, false)?);
             }
         }
         Ok(d)

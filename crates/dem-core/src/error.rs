@@ -48,8 +48,16 @@ pub enum DemError {
     },
 }
 
-pub(crate) fn invalid(field: &'static str, value: impl ToString, allowed: &'static str) -> DemError {
-    DemError::InvalidParameter { field, value: value.to_string(), allowed }
+pub(crate) fn invalid(
+    field: &'static str,
+    value: impl ToString,
+    allowed: &'static str,
+) -> DemError {
+    DemError::InvalidParameter {
+        field,
+        value: value.to_string(),
+        allowed,
+    }
 }
 
 pub(crate) fn check_positive(field: &'static str, value: f64) -> Result<f64, DemError> {

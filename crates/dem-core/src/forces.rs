@@ -57,9 +57,17 @@ pub(crate) struct OverlapPeak {
 }
 
 impl OverlapPeak {
-    const NONE: OverlapPeak = OverlapPeak { ratio: 0.0, i: 0, j: None };
+    const NONE: OverlapPeak = OverlapPeak {
+        ratio: 0.0,
+        i: 0,
+        j: None,
+    };
     fn max(self, other: OverlapPeak) -> OverlapPeak {
-        if other.ratio > self.ratio { other } else { self }
+        if other.ratio > self.ratio {
+            other
+        } else {
+            self
+        }
     }
 }
 
@@ -180,7 +188,11 @@ pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
                                 }
                                 let ratio = p.overlap / (2.0 * ri.min(rj));
                                 if ratio > peak.ratio {
-                                    peak = OverlapPeak { ratio, i, j: Some(j) };
+                                    peak = OverlapPeak {
+                                        ratio,
+                                        i,
+                                        j: Some(j),
+                                    };
                                 }
                             }
                             None => {

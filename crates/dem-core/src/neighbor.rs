@@ -28,8 +28,17 @@ pub(crate) struct Grid {
 impl Grid {
     /// Cells at least `cutoff` wide covering the particles (non-periodic
     /// axes: their bounding box at this rebuild; periodic axes: the period).
-    fn new<S: Space>(positions: &[S::Vector], domain: &Domain<S>, cutoff: f64) -> Result<Self, DemError> {
-        let mut g = Grid { origin: [0.0; 3], inv_width: [0.0; 3], n: [1; 3], periodic: [false; 3] };
+    fn new<S: Space>(
+        positions: &[S::Vector],
+        domain: &Domain<S>,
+        cutoff: f64,
+    ) -> Result<Self, DemError> {
+        let mut g = Grid {
+            origin: [0.0; 3],
+            inv_width: [0.0; 3],
+            n: [1; 3],
+            periodic: [false; 3],
+        };
         let mut width = cutoff;
         let limit = (8 * positions.len()).max(1024);
         loop {
@@ -87,7 +96,11 @@ impl Grid {
         let mut c = [0usize; 3];
         for (k, ck) in c.iter_mut().enumerate().take(S::DIM) {
             let f = ((S::component(x, k) - self.origin[k]) * self.inv_width[k]).floor();
-            *ck = if f <= 0.0 { 0 } else { (f as usize).min(self.n[k] - 1) };
+            *ck = if f <= 0.0 {
+                0
+            } else {
+                (f as usize).min(self.n[k] - 1)
+            };
         }
         c
     }
@@ -100,9 +113,8 @@ impl Grid {
     /// Linear indices of the (up to 3^D) cells around `c`, including `c`.
     fn neighbours<S: Space>(&self, c: [usize; 3], out: &mut Vec<usize>) {
         out.clear();
-        let range = |k: usize| -> std::ops::RangeInclusive<i64> {
-            if k < S::DIM { -1..=1 } else { 0..=0 }
-        };
+        let range =
+            |k: usize| -> std::ops::RangeInclusive<i64> { if k < S::DIM { -1..=1 } else { 0..=0 } };
         for dz in range(2) {
             for dy in range(1) {
                 for dx in range(0) {
@@ -188,8 +200,11 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
         let grid = Grid::new::<S>(&particles.position, domain, cutoff)?;
 
         // Counting sort by cell (stable, so ties keep their order).
-        let cell: Vec<u32> =
-            particles.position.iter().map(|x| grid.linear(grid.coords::<S>(x)) as u32).collect();
+        let cell: Vec<u32> = particles
+            .position
+            .iter()
+            .map(|x| grid.linear(grid.coords::<S>(x)) as u32)
+            .collect();
         let mut start = vec![0u32; grid.total() + 1];
         for &c in &cell {
             start[c as usize + 1] += 1;
@@ -287,7 +302,9 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
         let mut wall_history = vec![H::default(); wall_ids.len()];
         if let Some(old) = old {
             for i in 0..n {
-                let Some(&old_i) = old.local_of_id.get(ids[i] as usize) else { continue };
+                let Some(&old_i) = old.local_of_id.get(ids[i] as usize) else {
+                    continue;
+                };
                 let old_i = old_i as usize;
                 if old_i + 1 >= old.offsets.len() {
                     continue; // particle added since the last rebuild
@@ -296,13 +313,17 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
                 if oa < ob {
                     for k in offsets[i] as usize..offsets[i + 1] as usize {
                         let pid = ids[partners[k] as usize];
-                        if let Some(m) = (oa..ob).find(|&m| old.ids[old.partners[m] as usize] == pid)
+                        if let Some(m) =
+                            (oa..ob).find(|&m| old.ids[old.partners[m] as usize] == pid)
                         {
                             history[k] = old.history[m];
                         }
                     }
                 }
-                let (wa, wb) = (old.wall_offsets[old_i] as usize, old.wall_offsets[old_i + 1] as usize);
+                let (wa, wb) = (
+                    old.wall_offsets[old_i] as usize,
+                    old.wall_offsets[old_i + 1] as usize,
+                );
                 for k in wall_offsets[i] as usize..wall_offsets[i + 1] as usize {
                     if let Some(m) = (wa..wb).find(|&m| old.wall_ids[m] == wall_ids[k]) {
                         wall_history[k] = old.wall_history[m];
@@ -372,12 +393,18 @@ mod tests {
         // A jittered 14³ lattice, spacing just above one diameter.
         let mut seed = 12345u64;
         let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         };
         for k in 0..14usize.pow(3) {
             let (a, b, c) = (k % 14, (k / 14) % 14, k / 196);
-            let x = Vec3::new(a as f64 + 0.1 * rnd(), b as f64 + 0.1 * rnd(), c as f64 + 0.5 + 0.1 * rnd());
+            let x = Vec3::new(
+                a as f64 + 0.1 * rnd(),
+                b as f64 + 0.1 * rnd(),
+                c as f64 + 0.5 + 0.1 * rnd(),
+            );
             p.push(x, Vec3::zeros(), 0.5, 1.0).unwrap();
         }
         let domain = Domain::open().with_wall(Wall::<Dim3>::axis(2, 0.0, true).unwrap());
@@ -421,14 +448,22 @@ mod tests {
                     assert!(h == (0, 0) || h == (p.id[i], 1000 + list.wall_ids[k]));
                 }
             }
-            assert!(carried > before / 2, "round {round}: only {carried} carried");
-            assert!(fresh > 0, "round {round}: the moves should create new pairs");
+            assert!(
+                carried > before / 2,
+                "round {round}: only {carried} carried"
+            );
+            assert!(
+                fresh > 0,
+                "round {round}: the moves should create new pairs"
+            );
             tag(&mut list, &p);
         }
         // The reverse index lists each pair once, under its partner.
         let mut seen = vec![false; list.partners.len()];
         for j in 0..p.len() {
-            for &k in &list.reverse[list.reverse_offsets[j] as usize..list.reverse_offsets[j + 1] as usize] {
+            for &k in &list.reverse
+                [list.reverse_offsets[j] as usize..list.reverse_offsets[j + 1] as usize]
+            {
                 assert_eq!(list.partners[k as usize] as usize, j);
                 assert!(!seen[k as usize]);
                 seen[k as usize] = true;

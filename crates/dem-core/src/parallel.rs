@@ -38,7 +38,10 @@ impl Parallelism {
             .num_threads(n)
             .thread_name(|i| format!("dem-core-{i}"))
             .build()
-            .map_err(|e| DemError::ThreadPool { threads: n, reason: e.to_string() })
+            .map_err(|e| DemError::ThreadPool {
+                threads: n,
+                reason: e.to_string(),
+            })
     }
 }
 

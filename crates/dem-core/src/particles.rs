@@ -89,7 +89,8 @@ impl<S: Space> Particles<S> {
         self.radius.push(radius);
         self.mass.push(mass);
         self.inv_mass.push(1.0 / mass);
-        self.inv_inertia.push(1.0 / (S::INERTIA_FACTOR * mass * radius * radius));
+        self.inv_inertia
+            .push(1.0 / (S::INERTIA_FACTOR * mass * radius * radius));
         Ok(id)
     }
 

@@ -128,7 +128,10 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
     ) -> Result<Self, DemError> {
         config.validate()?;
         let pool = config.parallelism.pool()?;
-        let mut periods = Periods { length: [0.0; 3], active: [false; 3] };
+        let mut periods = Periods {
+            length: [0.0; 3],
+            active: [false; 3],
+        };
         for k in 0..S::DIM {
             if let Some((lo, hi)) = domain.periodic_bounds(k) {
                 periods.length[k] = hi - lo;
@@ -240,7 +243,8 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
     fn evaluate_forces(&mut self, kick: bool) -> Result<(), DemError> {
         let p = &mut self.particles;
         self.owner_force.resize(p.len(), S::zero());
-        self.owner_torque.resize(if L::TANGENTIAL { p.len() } else { 0 }, S::zero_angular());
+        self.owner_torque
+            .resize(if L::TANGENTIAL { p.len() } else { 0 }, S::zero_angular());
         let state = State {
             position: &p.position,
             velocity: &p.velocity,
@@ -339,7 +343,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             &self.pool,
         );
         let half_skin = 0.5 * self.config.skin;
-        if self.stale || !(max_sq <= half_skin * half_skin) {
+        if self.stale || max_sq.is_nan() || max_sq > half_skin * half_skin {
             self.rebuild()?;
         }
         self.step += 1;
@@ -382,7 +386,11 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
     pub fn gravitational_energy(&self) -> f64 {
         let p = &self.particles;
         let g = self.config.gravity;
-        p.position.iter().zip(&p.mass).map(|(x, m)| -m * S::dot(&g, x)).sum()
+        p.position
+            .iter()
+            .zip(&p.mass)
+            .map(|(x, m)| -m * S::dot(&g, x))
+            .sum()
     }
 
     /// Elastic energy stored in all contacts (pairs and walls).
@@ -404,7 +412,9 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
                 let wall = &self.domain.walls[l.wall_ids[k] as usize];
                 let overlap = p.radius[i] - wall.distance(&p.position[i]);
                 if overlap > 0.0 {
-                    e += self.law.elastic_energy(overlap, 4.0 * p.radius[i], &l.wall_history[k]);
+                    e += self
+                        .law
+                        .elastic_energy(overlap, 4.0 * p.radius[i], &l.wall_history[k]);
                 }
             }
         }

@@ -5,8 +5,8 @@ mod common;
 use std::ops::ControlFlow;
 
 use contact_laws::{
-    Contact, ContactLaw, CundallStrack, Frictionless, Hertzian, Hookean, PairState, Undamped, Viscous,
-    effective_mass, pair_forces, wall_forces,
+    Contact, ContactLaw, CundallStrack, Frictionless, Hertzian, Hookean, PairState, Undamped,
+    Viscous, effective_mass, pair_forces, wall_forces,
 };
 use dem_core::{Config, Dim2, Dim3, Domain, Parallelism, Particles, Simulation, Space, Wall};
 use rand::{Rng, SeedableRng};
@@ -18,7 +18,13 @@ fn random_grains<S: Space>(n: usize, w: f64, h: f64, seed: u64) -> Particles<S> 
     let mut p = Particles::new();
     for _ in 0..n {
         let r = rng.random_range(0.4..0.75);
-        let x = S::from_fn(|k| if k == S::DIM - 1 { rng.random_range(0.3..h) } else { rng.random_range(0.0..w) });
+        let x = S::from_fn(|k| {
+            if k == S::DIM - 1 {
+                rng.random_range(0.3..h)
+            } else {
+                rng.random_range(0.0..w)
+            }
+        });
         let v = S::from_fn(|_| rng.random_range(-1.0..1.0));
         p.push(x, v, r, S::ball_measure(2.0 * r)).unwrap();
     }
@@ -37,11 +43,22 @@ fn domain<S: Space>(w: f64, h: f64) -> Domain<S> {
 }
 
 /// Forces and torques over every pair (minimum image) and wall, fresh history.
-fn brute<S: Space, L: ContactLaw<S>>(law: &L, p: &Particles<S>, dom: &Domain<S>, dt: f64) -> (Vec<S::Vector>, Vec<S::Angular>) {
+fn brute<S: Space, L: ContactLaw<S>>(
+    law: &L,
+    p: &Particles<S>,
+    dom: &Domain<S>,
+    dt: f64,
+) -> (Vec<S::Vector>, Vec<S::Angular>) {
     let n = p.len();
     let mut f = vec![S::zero(); n];
     let mut t = vec![S::zero_angular(); n];
-    let (x, v, w, r, m) = (p.positions(), p.velocities(), p.angular_velocities(), p.radii(), p.masses());
+    let (x, v, w, r, m) = (
+        p.positions(),
+        p.velocities(),
+        p.angular_velocities(),
+        p.radii(),
+        p.masses(),
+    );
     for i in 0..n {
         for j in i + 1..n {
             let state = PairState {
@@ -59,7 +76,17 @@ fn brute<S: Space, L: ContactLaw<S>>(law: &L, p: &Particles<S>, dom: &Domain<S>,
             }
         }
         for wall in dom.walls() {
-            if let Some(wf) = wall_forces(law, &wall.normal, wall.distance(&x[i]), r[i], &v[i], &w[i], m[i], dt, &mut L::History::default()) {
+            if let Some(wf) = wall_forces(
+                law,
+                &wall.normal,
+                wall.distance(&x[i]),
+                r[i],
+                &v[i],
+                &w[i],
+                m[i],
+                dt,
+                &mut L::History::default(),
+            ) {
                 f[i] += wf.force;
                 t[i] += wf.torque;
             }
@@ -71,16 +98,25 @@ fn brute<S: Space, L: ContactLaw<S>>(law: &L, p: &Particles<S>, dom: &Domain<S>,
 fn compare<S: Space, L: ContactLaw<S>>(sim: &Simulation<S, L>) {
     let p = sim.particles();
     let (f, t) = brute(sim.law(), p, sim.domain(), sim.config().dt);
-    let scale = f.iter().map(|v| S::norm_squared(v).sqrt()).fold(0.0, f64::max);
+    let scale = f
+        .iter()
+        .map(|v| S::norm_squared(v).sqrt())
+        .fold(0.0, f64::max);
     assert!(scale > 0.0, "no contacts");
     for i in 0..p.len() {
         // The two sums add the same terms in different orders: 1e-12 of the
         // largest force covers the rounding of ~10 terms.
         let df = S::norm_squared(&(p.forces()[i] - f[i])).sqrt();
-        assert!(df <= 1e-12 * scale, "particle {i}: force differs by {df:e} (scale {scale:e})");
+        assert!(
+            df <= 1e-12 * scale,
+            "particle {i}: force differs by {df:e} (scale {scale:e})"
+        );
         if L::TANGENTIAL {
             let dt = S::angular_norm_squared(&(p.torques()[i] - t[i])).sqrt();
-            assert!(dt <= 1e-12 * scale, "particle {i}: torque differs by {dt:e}");
+            assert!(
+                dt <= 1e-12 * scale,
+                "particle {i}: torque differs by {dt:e}"
+            );
         }
     }
 }
@@ -88,12 +124,22 @@ fn compare<S: Space, L: ContactLaw<S>>(sim: &Simulation<S, L>) {
 #[test]
 fn initial_forces_match_brute_force_3d_frictional() {
     let (w, h) = (9.0, 8.0);
-    let law = Contact::new(Hertzian::new(1.0e3).unwrap(), Viscous::new(3.0).unwrap(), CundallStrack::new(0.5).unwrap());
-    let cfg = Config::<Dim3>::new(1e-3).with_parallelism(Parallelism::Threads(2)).with_skin(0.25);
+    let law = Contact::new(
+        Hertzian::new(1.0e3).unwrap(),
+        Viscous::new(3.0).unwrap(),
+        CundallStrack::new(0.5).unwrap(),
+    );
+    let cfg = Config::<Dim3>::new(1e-3)
+        .with_parallelism(Parallelism::Threads(2))
+        .with_skin(0.25);
     let mut p = random_grains::<Dim3>(1200, w, h, 1);
     let mut rng = Pcg64::seed_from_u64(2);
     for s in p.angular_velocities_mut() {
-        *s = dem_core::Vec3::new(rng.random_range(-2.0..2.0), rng.random_range(-2.0..2.0), rng.random_range(-2.0..2.0));
+        *s = dem_core::Vec3::new(
+            rng.random_range(-2.0..2.0),
+            rng.random_range(-2.0..2.0),
+            rng.random_range(-2.0..2.0),
+        );
     }
     let mut cfg = cfg;
     cfg.max_overlap_ratio = 10.0; // random placement overlaps heavily
@@ -104,7 +150,11 @@ fn initial_forces_match_brute_force_3d_frictional() {
 #[test]
 fn initial_forces_match_brute_force_2d_frictional() {
     let (w, h) = (40.0, 30.0);
-    let law = Contact::new(Hookean::new(785.0).unwrap(), Viscous::new(3.0).unwrap(), CundallStrack::new(0.5).unwrap());
+    let law = Contact::new(
+        Hookean::new(785.0).unwrap(),
+        Viscous::new(3.0).unwrap(),
+        CundallStrack::new(0.5).unwrap(),
+    );
     let mut p = random_grains::<Dim2>(1500, w, h, 3);
     let mut rng = Pcg64::seed_from_u64(4);
     for s in p.angular_velocities_mut() {
@@ -123,9 +173,15 @@ fn forces_match_brute_force_after_rebuilds_and_resorting() {
     let (w, h) = (30.0, 30.0);
     let law = Contact::new(Hookean::new(785.0).unwrap(), Undamped, Frictionless);
     let p = common::lattice_pack::<Dim2>(20, 20, 1.45, 0.8, 3.0, 5);
-    let cfg = Config::<Dim2>::new(1e-3).with_skin(0.1).with_parallelism(Parallelism::Threads(2));
+    let cfg = Config::<Dim2>::new(1e-3)
+        .with_skin(0.1)
+        .with_parallelism(Parallelism::Threads(2));
     let mut sim = Simulation::new(p, law, domain(w, h), cfg).unwrap();
     sim.run(3000, |_| ControlFlow::Continue(())).unwrap();
-    assert!(sim.stats().rebuilds > 5, "only {} rebuilds", sim.stats().rebuilds);
+    assert!(
+        sim.stats().rebuilds > 5,
+        "only {} rebuilds",
+        sim.stats().rebuilds
+    );
     compare(&sim);
 }

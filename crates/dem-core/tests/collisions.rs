@@ -23,7 +23,9 @@ fn collide<S: Space, L: ContactLaw<S>>(law: L, r: f64, m: f64, v0: f64, dt: f64)
     let e0 = S::from_fn(|k| if k == 0 { 1.0 } else { 0.0 });
     p.push(S::zero(), e0 * (0.5 * v0), r, m).unwrap();
     p.push(e0 * (2.0 * r), e0 * (-0.5 * v0), r, m).unwrap();
-    let cfg = Config::<S>::new(dt).with_skin(0.2 * r).with_parallelism(Parallelism::Sequential);
+    let cfg = Config::<S>::new(dt)
+        .with_skin(0.2 * r)
+        .with_parallelism(Parallelism::Sequential);
     let mut sim = Simulation::new(p, law, Domain::open(), cfg).unwrap();
     let overlap = |s: &Simulation<S, L>| {
         let x = s.particles().positions();
@@ -50,7 +52,11 @@ fn collide<S: Space, L: ContactLaw<S>>(law: L, r: f64, m: f64, v0: f64, dt: f64)
     let v = sim.particles().velocities();
     let (a, b) = if ids[0] == 0 { (0, 1) } else { (1, 0) };
     let v_rel = S::component(&v[a], 0) - S::component(&v[b], 0);
-    Collision { contact_time: end.unwrap(), restitution: -v_rel / v0, max_overlap }
+    Collision {
+        contact_time: end.unwrap(),
+        restitution: -v_rel / v0,
+        max_overlap,
+    }
 }
 
 #[test]
@@ -59,15 +65,43 @@ fn hookean_undamped_contact_time_is_pi_sqrt_m_over_k() {
     // Verlet's phase error is (ω dt)²/24 ≈ 2e-4 relative: 0.5 % is ample.
     let (r, m, k): (f64, f64, f64) = (0.5, 0.785, 785.0);
     let t_c = PI * (0.5 * m / k).sqrt();
-    let c = collide::<Dim2, _>(Contact::new(Hookean::new(k).unwrap(), Undamped, Frictionless), r, m, 0.1, t_c / 50.0);
-    assert!((c.contact_time / t_c - 1.0).abs() < 5e-3, "2D t_c: {} vs {t_c}", c.contact_time);
-    assert!((c.restitution - 1.0).abs() < 5e-3, "2D e: {}", c.restitution);
+    let c = collide::<Dim2, _>(
+        Contact::new(Hookean::new(k).unwrap(), Undamped, Frictionless),
+        r,
+        m,
+        0.1,
+        t_c / 50.0,
+    );
+    assert!(
+        (c.contact_time / t_c - 1.0).abs() < 5e-3,
+        "2D t_c: {} vs {t_c}",
+        c.contact_time
+    );
+    assert!(
+        (c.restitution - 1.0).abs() < 5e-3,
+        "2D e: {}",
+        c.restitution
+    );
     // 3D Hookean: k = E* d_ij.
     let k3 = 785.0 * pair_diameter(r, r);
     let t3 = PI * (0.5 * m / k3).sqrt();
-    let c = collide::<Dim3, _>(Contact::new(Hookean::new(785.0).unwrap(), Undamped, Frictionless), r, m, 0.1, t3 / 50.0);
-    assert!((c.contact_time / t3 - 1.0).abs() < 5e-3, "3D t_c: {} vs {t3}", c.contact_time);
-    assert!((c.restitution - 1.0).abs() < 5e-3, "3D e: {}", c.restitution);
+    let c = collide::<Dim3, _>(
+        Contact::new(Hookean::new(785.0).unwrap(), Undamped, Frictionless),
+        r,
+        m,
+        0.1,
+        t3 / 50.0,
+    );
+    assert!(
+        (c.contact_time / t3 - 1.0).abs() < 5e-3,
+        "3D t_c: {} vs {t3}",
+        c.contact_time
+    );
+    assert!(
+        (c.restitution - 1.0).abs() < 5e-3,
+        "3D e: {}",
+        c.restitution
+    );
 }
 
 #[test]
@@ -93,12 +127,24 @@ fn hookean_damped_contact_time_and_restitution() {
         let omega = (k / m_eff - 0.25 * g * g).sqrt();
         let t_c = PI / omega;
         let dt = t_c / 50.0;
-        let c = collide::<Dim2, _>(Contact::new(Hookean::new(k).unwrap(), damping, Frictionless), r, m, 0.1, dt);
+        let c = collide::<Dim2, _>(
+            Contact::new(Hookean::new(k).unwrap(), damping, Frictionless),
+            r,
+            m,
+            0.1,
+            dt,
+        );
         let t_err = c.contact_time / t_c - 1.0;
         let err = (c.restitution / e - 1.0).abs();
         let bound = g * dt + 1e-3;
-        eprintln!("e = {e}: contact-time error {t_err:.2e}, restitution error {err:.2e} (bound γ dt + 1e-3 = {bound:.2e})");
-        assert!(t_err.abs() < 5e-3, "e = {e}: t_c {} vs {t_c}", c.contact_time);
+        eprintln!(
+            "e = {e}: contact-time error {t_err:.2e}, restitution error {err:.2e} (bound γ dt + 1e-3 = {bound:.2e})"
+        );
+        assert!(
+            t_err.abs() < 5e-3,
+            "e = {e}: t_c {} vs {t_c}",
+            c.contact_time
+        );
         assert!(err < bound, "e = {e}: measured {}", c.restitution);
     }
 }
@@ -114,8 +160,18 @@ fn hertzian_contact_time_is_2_943_delta_max_over_v() {
         let m_eff = 0.5 * m;
         let delta_max = (1.25 * m_eff * v * v / (e_star * d.sqrt())).powf(0.4);
         let t_c = 2.9432 * delta_max / v;
-        let c = collide::<Dim3, _>(Contact::new(Hertzian::new(e_star).unwrap(), Undamped, Frictionless), r, m, v, t_c / 50.0);
-        assert!((c.contact_time / t_c - 1.0).abs() < 1e-2, "v = {v}: {} vs {t_c}", c.contact_time);
+        let c = collide::<Dim3, _>(
+            Contact::new(Hertzian::new(e_star).unwrap(), Undamped, Frictionless),
+            r,
+            m,
+            v,
+            t_c / 50.0,
+        );
+        assert!(
+            (c.contact_time / t_c - 1.0).abs() < 1e-2,
+            "v = {v}: {} vs {t_c}",
+            c.contact_time
+        );
         // The sampled peak lies within (ω dt)² of δ_max.
         assert!((c.max_overlap / delta_max - 1.0).abs() < 5e-3);
         assert!((c.restitution - 1.0).abs() < 5e-3);

@@ -24,7 +24,9 @@ fn drift<S: Space>(per_row: usize, rows: usize, k: f64, dt: f64, steps: u64) -> 
         domain = domain.with_periodic(a, 0.0, width).unwrap();
     }
     let law = Contact::new(Hookean::new(k).unwrap(), Undamped, Frictionless);
-    let cfg = Config::<S>::new(dt).with_skin(0.3).with_parallelism(Parallelism::Threads(2));
+    let cfg = Config::<S>::new(dt)
+        .with_skin(0.3)
+        .with_parallelism(Parallelism::Threads(2));
     let mut sim = Simulation::new(p, law, domain, cfg).unwrap();
     let e0 = sim.total_energy();
     let mut worst: f64 = 0.0;
@@ -51,13 +53,19 @@ fn check<S: Space>(per_row: usize, rows: usize) {
     let (coarse, contacts) = drift::<S>(per_row, rows, k, dt, 10_000);
     let (fine, _) = drift::<S>(per_row, rows, k, 0.5 * dt, 20_000);
     let ratio = coarse / fine;
-    eprintln!("{}D: max relative energy error {coarse:.2e} at t_c/50, {fine:.2e} at t_c/100 (ratio {ratio:.2}), {contacts} contacts", S::DIM);
+    eprintln!(
+        "{}D: max relative energy error {coarse:.2e} at t_c/50, {fine:.2e} at t_c/100 (ratio {ratio:.2}), {contacts} contacts",
+        S::DIM
+    );
     // Verlet is second order: the energy error is O(dt²) …
     assert!(coarse < 1e-4, "energy error {coarse:e}");
     // … so halving dt divides it by about 4. A band of 3–5.5 leaves room for
     // the chaotic trajectories of the two runs differing.
     assert!((3.0..5.5).contains(&ratio), "ratio {ratio}");
-    assert!(contacts > 100, "the gas hardly collides: {contacts} contacts");
+    assert!(
+        contacts > 100,
+        "the gas hardly collides: {contacts} contacts"
+    );
 }
 
 #[test]

@@ -28,12 +28,17 @@ fn grain_on_a_wall_settles_to_mg_over_k() {
     let t_c = PI * (m / k).sqrt();
     let damping = Viscous::from_restitution_linear(0.5, k, m).unwrap();
     let law = Contact::new(Hookean::new(k).unwrap(), damping, Frictionless);
-    let cfg = Config::new(t_c / 50.0).with_gravity(up::<Dim2>(-g)).with_parallelism(Parallelism::Sequential);
+    let cfg = Config::new(t_c / 50.0)
+        .with_gravity(up::<Dim2>(-g))
+        .with_parallelism(Parallelism::Sequential);
     let mut sim = Simulation::new(p, law, floor(), cfg).unwrap();
     sim.run(50 * 80, |_| ControlFlow::Continue(())).unwrap();
     let overlap = r - sim.particles().positions()[0].y;
     let expected = m * g / k;
-    assert!((overlap / expected - 1.0).abs() < 1e-6, "{overlap} vs {expected}");
+    assert!(
+        (overlap / expected - 1.0).abs() < 1e-6,
+        "{overlap} vs {expected}"
+    );
     // The recorded contact force balances the weight.
     assert!((sim.particles().forces()[0].y / (m * g) - 1.0).abs() < 1e-6);
 }
@@ -49,19 +54,32 @@ fn sphere_on_a_wall_settles_to_the_hertz_overlap() {
     p.push(up::<Dim3>(r + 0.01), Dim3::zero(), r, m).unwrap();
     // Hertz stiffness at the final overlap sets the period: k = 1.5 m g/δ.
     let omega = (1.5 * g / expected).sqrt();
-    let law = Contact::new(Hertzian::new(e_star).unwrap(), Viscous::new(0.5 * omega).unwrap(), Frictionless);
-    let cfg = Config::new(PI / omega / 50.0).with_gravity(up::<Dim3>(-g)).with_parallelism(Parallelism::Sequential);
+    let law = Contact::new(
+        Hertzian::new(e_star).unwrap(),
+        Viscous::new(0.5 * omega).unwrap(),
+        Frictionless,
+    );
+    let cfg = Config::new(PI / omega / 50.0)
+        .with_gravity(up::<Dim3>(-g))
+        .with_parallelism(Parallelism::Sequential);
     let mut sim = Simulation::new(p, law, floor(), cfg).unwrap();
     sim.run(50 * 200, |_| ControlFlow::Continue(())).unwrap();
     let overlap = r - sim.particles().positions()[0].z;
-    assert!((overlap / expected - 1.0).abs() < 1e-6, "{overlap} vs {expected}");
+    assert!(
+        (overlap / expected - 1.0).abs() < 1e-6,
+        "{overlap} vs {expected}"
+    );
 }
 
 /// A grain launched sliding at `v0` with no spin on a frictional floor.
 /// Returns (v, ω r) averaged over the last second of a 3 s run.
 fn slide_then_roll<S: Space>() -> (f64, f64, f64) {
     let (k, r, m, g, mu, v0) = (1.0e4, 0.5, 1.0, 1.0, 0.5, 0.5);
-    let wall_k = if S::DIM == 2 { k } else { k * 4.0 * r /* wall pair diameter 2d */ };
+    let wall_k = if S::DIM == 2 {
+        k
+    } else {
+        k * 4.0 * r /* wall pair diameter 2d */
+    };
     let delta = m * g / wall_k;
     let mut p = Particles::<S>::new();
     p.push(up::<S>(r - delta), along_x::<S>(v0), r, m).unwrap();
@@ -76,7 +94,9 @@ fn slide_then_roll<S: Space>() -> (f64, f64, f64) {
         damping,
         CundallStrack::with_parameters(mu, 2.0 / 7.0, damping.gamma_n).unwrap(),
     );
-    let cfg = Config::new(dt).with_gravity(up::<S>(-g)).with_parallelism(Parallelism::Sequential);
+    let cfg = Config::new(dt)
+        .with_gravity(up::<S>(-g))
+        .with_parallelism(Parallelism::Sequential);
     let mut sim = Simulation::new(p, law, floor(), cfg).unwrap();
     let total = (3.0 / dt) as u64;
     let (mut v_sum, mut w_sum, mut n) = (0.0, 0.0, 0.0);

@@ -13,16 +13,26 @@ fn law() -> Law {
 
 fn pair(gap: f64, speed: f64) -> Particles<Dim2> {
     let mut p = Particles::new();
-    p.push(Vec2::new(0.0, 0.0), Vec2::new(speed, 0.0), 0.5, 1.0).unwrap();
-    p.push(Vec2::new(1.0 + gap, 0.0), Vec2::new(-speed, 0.0), 0.5, 1.0).unwrap();
+    p.push(Vec2::new(0.0, 0.0), Vec2::new(speed, 0.0), 0.5, 1.0)
+        .unwrap();
+    p.push(Vec2::new(1.0 + gap, 0.0), Vec2::new(-speed, 0.0), 0.5, 1.0)
+        .unwrap();
     p
 }
 
 #[test]
 fn excessive_initial_overlap_is_reported_with_ids() {
-    let err = Simulation::new(pair(-0.6, 0.0), law(), Domain::open(), Config::new(1e-3)).err().unwrap();
+    let err = Simulation::new(pair(-0.6, 0.0), law(), Domain::open(), Config::new(1e-3))
+        .err()
+        .unwrap();
     match err {
-        DemError::Unstable { step, quantity, value, ids, .. } => {
+        DemError::Unstable {
+            step,
+            quantity,
+            value,
+            ids,
+            ..
+        } => {
             assert_eq!(step, 0);
             assert!(quantity.contains("overlap"));
             assert!((value - 0.6).abs() < 1e-12);
@@ -43,17 +53,35 @@ fn a_timestep_far_too_large_stops_the_run_instead_of_exploding() {
     let mut p = Particles::<Dim2>::new();
     for k in 0..10 {
         let v = if k % 2 == 0 { 1e-3 } else { -1e-3 };
-        p.push(Vec2::new(0.95 * k as f64, 0.0), Vec2::new(v, 0.0), 0.5, 1.0).unwrap();
+        p.push(Vec2::new(0.95 * k as f64, 0.0), Vec2::new(v, 0.0), 0.5, 1.0)
+            .unwrap();
     }
     let domain = Domain::open().with_periodic(0, 0.0, 9.5).unwrap();
     let cfg = Config::new(0.2).with_parallelism(Parallelism::Sequential);
     let mut sim = Simulation::new(p, law(), domain, cfg).unwrap();
     let err = sim.run(1000, |_| ControlFlow::Continue(())).unwrap_err();
-    let DemError::Unstable { step, value, limit, .. } = err else { panic!("{err:?}") };
+    let DemError::Unstable {
+        step, value, limit, ..
+    } = err
+    else {
+        panic!("{err:?}")
+    };
     assert!(value > limit);
     assert_eq!(sim.step_count(), step);
-    assert!(sim.particles().positions().iter().all(|x| x.iter().all(|c| c.is_finite())));
-    assert!(err_message_is_readable(&DemError::Unstable { step, time: 0.0, quantity: "q", value, limit, ids: vec![1] }));
+    assert!(
+        sim.particles()
+            .positions()
+            .iter()
+            .all(|x| x.iter().all(|c| c.is_finite()))
+    );
+    assert!(err_message_is_readable(&DemError::Unstable {
+        step,
+        time: 0.0,
+        quantity: "q",
+        value,
+        limit,
+        ids: vec![1]
+    }));
 }
 
 fn err_message_is_readable(e: &DemError) -> bool {
@@ -71,7 +99,9 @@ fn non_finite_state_is_reported() {
         p.velocities_mut()[i] = Vec2::new(f64::NAN, 0.0);
     }
     let err = sim.step().unwrap_err();
-    let DemError::Unstable { ids, quantity, .. } = err else { panic!("{err:?}") };
+    let DemError::Unstable { ids, quantity, .. } = err else {
+        panic!("{err:?}")
+    };
     assert_eq!(ids, vec![1]);
     assert!(quantity.contains("finite"));
 }
@@ -82,21 +112,37 @@ fn bad_configuration_is_rejected_with_the_field_name() {
         (Config::new(0.0), "dt"),
         (Config::new(f64::NAN), "dt"),
         (Config::new(1e-3).with_skin(-1.0), "skin"),
-        (Config::new(1e-3).with_gravity(Vec2::new(0.0, f64::INFINITY)), "gravity"),
+        (
+            Config::new(1e-3).with_gravity(Vec2::new(0.0, f64::INFINITY)),
+            "gravity",
+        ),
     ];
     for (cfg, field) in cases {
-        let err = Simulation::new(pair(0.5, 0.0), law(), Domain::open(), cfg).err().unwrap();
+        let err = Simulation::new(pair(0.5, 0.0), law(), Domain::open(), cfg)
+            .err()
+            .unwrap();
         match err {
             DemError::InvalidParameter { field: f, .. } => assert_eq!(f, field),
             other => panic!("{other:?}"),
         }
     }
     let small_box = Domain::<Dim2>::open().with_periodic(0, 0.0, 2.0).unwrap();
-    let err = Simulation::new(pair(0.5, 0.0), law(), small_box, Config::new(1e-3)).err().unwrap();
+    let err = Simulation::new(pair(0.5, 0.0), law(), small_box, Config::new(1e-3))
+        .err()
+        .unwrap();
     assert!(err.to_string().contains("periodic length"), "{err}");
     assert!(Domain::<Dim2>::open().with_periodic(0, 1.0, 1.0).is_err());
     assert!(Domain::<Dim2>::open().with_periodic(5, 0.0, 1.0).is_err());
     let mut p = Particles::<Dim2>::new();
-    assert!(matches!(p.push(Vec2::zeros(), Vec2::zeros(), 0.5, 0.0), Err(DemError::InvalidParameter { field: "mass", .. })));
-    assert!(matches!(p.push(Vec2::new(f64::NAN, 0.0), Vec2::zeros(), 0.5, 1.0), Err(DemError::InvalidParameter { field: "position", .. })));
+    assert!(matches!(
+        p.push(Vec2::zeros(), Vec2::zeros(), 0.5, 0.0),
+        Err(DemError::InvalidParameter { field: "mass", .. })
+    ));
+    assert!(matches!(
+        p.push(Vec2::new(f64::NAN, 0.0), Vec2::zeros(), 0.5, 1.0),
+        Err(DemError::InvalidParameter {
+            field: "position",
+            ..
+        })
+    ));
 }
