@@ -311,7 +311,8 @@ pub(crate) fn gather_pass<S: Space, H: Send + Sync>(
     })
 }
 
-/// Opening half of velocity Verlet: `v_{n+½} = v_n + ½ dt a_n`,
+/// Opening half of velocity Verlet (after the drag factor `decay`, if not 1):
+/// `v_{n+½} = v_n + ½ dt a_n`,
 /// `x += dt v_{n+½}`, then stores the predicted `ṽ = v_{n+½} + ½ dt a_n`
 /// (same for spin). Returns the largest squared displacement since the last
 /// rebuild.
@@ -328,6 +329,7 @@ pub(crate) fn drift_pass<S: Space>(
     inv_inertia: &[f64],
     gravity: S::Vector,
     dt: f64,
+    decay: f64,
     pool: &rayon::ThreadPool,
 ) -> f64 {
     let half = 0.5 * dt;
@@ -342,6 +344,12 @@ pub(crate) fn drift_pass<S: Space>(
                 let mut max_sq: f64 = 0.0;
                 for li in 0..x.len() {
                     let i = base + li;
+                    if decay != 1.0 {
+                        v[li] *= decay;
+                        if rot {
+                            w[li] *= decay;
+                        }
+                    }
                     let kick = (force[i] * inv_mass[i] + gravity) * half;
                     let v_half = v[li] + kick;
                     x[li] += v_half * dt;

@@ -25,6 +25,10 @@ pub struct Config<S: Space> {
     /// Stability limit: the run stops with [`DemError::Unstable`] when an
     /// overlap exceeds this fraction of the smaller diameter of the pair (> 0).
     pub max_overlap_ratio: f64,
+    /// Background drag rate `γ_b ≥ 0` (1/time): every step multiplies all
+    /// velocities and spins by `exp(−γ_b dt)`, as a viscous medium would. Zero
+    /// (the default) for physics; bed preparation uses it to settle fast.
+    pub drag: f64,
     /// Threads used (results do not depend on it).
     pub parallelism: Parallelism,
 }
@@ -37,6 +41,7 @@ impl<S: Space> Config<S> {
             gravity: S::zero(),
             skin: 0.2,
             max_overlap_ratio: 0.5,
+            drag: 0.0,
             parallelism: Parallelism::default(),
         }
     }
@@ -53,6 +58,12 @@ impl<S: Space> Config<S> {
         self
     }
 
+    /// With a background drag rate (see [`Config::drag`]).
+    pub fn with_drag(mut self, drag: f64) -> Self {
+        self.drag = drag;
+        self
+    }
+
     /// With a thread setting.
     pub fn with_parallelism(mut self, parallelism: Parallelism) -> Self {
         self.parallelism = parallelism;
@@ -63,6 +74,9 @@ impl<S: Space> Config<S> {
         check_positive("dt", self.dt)?;
         check_positive("skin", self.skin)?;
         check_positive("max_overlap_ratio", self.max_overlap_ratio)?;
+        if !(self.drag.is_finite() && self.drag >= 0.0) {
+            return Err(invalid("drag", self.drag, "finite and >= 0"));
+        }
         if !S::is_finite(&self.gravity) {
             return Err(invalid("gravity", format!("{:?}", self.gravity), "finite"));
         }
@@ -214,6 +228,15 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
         Ok(())
     }
 
+    /// Sets the background drag rate (finite, ≥ 0).
+    pub fn set_drag(&mut self, drag: f64) -> Result<(), DemError> {
+        if !(drag.is_finite() && drag >= 0.0) {
+            return Err(invalid("drag", drag, "finite and >= 0"));
+        }
+        self.config.drag = drag;
+        Ok(())
+    }
+
     /// Sets the time step (> 0).
     pub fn set_dt(&mut self, dt: f64) -> Result<(), DemError> {
         self.config.dt = check_positive("dt", dt)?;
@@ -340,6 +363,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             &p.inv_inertia,
             self.config.gravity,
             dt,
+            (-self.config.drag * dt).exp(),
             &self.pool,
         );
         let half_skin = 0.5 * self.config.skin;
