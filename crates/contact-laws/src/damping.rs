@@ -190,10 +190,18 @@ fn collision_time_scale<S: Space, N: NormalLaw>(law: &N, d: f64, m: f64, v: f64)
     hi / v
 }
 
-/// Restitution of a head-on collision solved as an ODE: overlap `δ(0) = 0`,
-/// `δ'(0) = v`, `m δ'' = −f_el(δ) + f_d(−δ')` until `δ` returns to 0, by
-/// classical RK4 with 4000 steps per `δ_max/v`. Returns `−δ'(end)/v`, or 0 if
-/// the pair has not separated after 200 `δ_max/v` (captured by damping).
+/// Outcome of a head-on binary collision solved as an ODE.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct CollisionOutcome {
+    /// `−v_out/v_in` (0 if the pair never separates: captured by damping).
+    pub restitution: f64,
+    /// Time from touching to separating (`f64::INFINITY` if captured).
+    pub duration: f64,
+    /// Largest overlap reached.
+    pub max_overlap: f64,
+}
+
+/// Restitution of a head-on collision (see [`binary_collision`]).
 pub fn collision_restitution<S: Space, N: NormalLaw>(
     law: &N,
     damping: &impl NormalDamping,
@@ -201,6 +209,22 @@ pub fn collision_restitution<S: Space, N: NormalLaw>(
     effective_mass: f64,
     impact_speed: f64,
 ) -> f64 {
+    binary_collision::<S, N>(law, damping, pair_diameter, effective_mass, impact_speed).restitution
+}
+
+/// A head-on collision solved as an ODE: overlap `δ(0) = 0`, `δ'(0) = v`,
+/// `m δ'' = −f_el(δ) + f_d(−δ')` until `δ` returns to 0, by classical RK4
+/// with 4000 steps per `δ_max/v`; the exit is interpolated linearly inside
+/// the last step. The pair counts as captured if it has not separated after
+/// 200 `δ_max/v`. Useful to calibrate damping and to choose time steps for
+/// non-linear laws (whose contact time depends on the impact speed).
+pub fn binary_collision<S: Space, N: NormalLaw>(
+    law: &N,
+    damping: &impl NormalDamping,
+    pair_diameter: f64,
+    effective_mass: f64,
+    impact_speed: f64,
+) -> CollisionOutcome {
     let (d, m, v0) = (pair_diameter, effective_mass, impact_speed);
     let ts = collision_time_scale::<S, N>(law, d, m, v0);
     let h = ts / 4000.0;
@@ -214,8 +238,9 @@ pub fn collision_restitution<S: Space, N: NormalLaw>(
         (-fel - damping.force(-u, m)) / m
     };
     let (mut delta, mut u) = (0.0_f64, v0);
+    let mut max_overlap: f64 = 0.0;
     let max_steps = 200 * 4000;
-    for _ in 0..max_steps {
+    for step in 0..max_steps {
         let (k1x, k1v) = (u, acc(delta, u));
         let (k2x, k2v) = (
             u + 0.5 * h * k1v,
@@ -228,13 +253,21 @@ pub fn collision_restitution<S: Space, N: NormalLaw>(
         let (k4x, k4v) = (u + h * k3v, acc(delta + h * k3x, u + h * k3v));
         let nd = delta + h / 6.0 * (k1x + 2.0 * k2x + 2.0 * k3x + k4x);
         let nu = u + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        max_overlap = max_overlap.max(nd);
         if nd <= 0.0 && delta > 0.0 {
-            // Linear interpolation of the velocity at the crossing.
             let s = delta / (delta - nd);
-            return -(u + s * (nu - u)) / v0;
+            return CollisionOutcome {
+                restitution: -(u + s * (nu - u)) / v0,
+                duration: (step as f64 + s) * h,
+                max_overlap,
+            };
         }
         delta = nd;
         u = nu;
     }
-    0.0
+    CollisionOutcome {
+        restitution: 0.0,
+        duration: f64::INFINITY,
+        max_overlap,
+    }
 }

@@ -41,10 +41,13 @@ pub mod law;
 pub mod normal;
 pub mod pair;
 pub mod space;
+pub mod spec;
 pub mod tangential;
 
 pub use composite::Contact;
-pub use damping::{NormalDamping, Undamped, Viscous, collision_restitution};
+pub use damping::{
+    CollisionOutcome, NormalDamping, Undamped, Viscous, binary_collision, collision_restitution,
+};
 pub use error::ParameterError;
 pub use law::{ContactForce, ContactInput, ContactLaw};
 pub use normal::{Hertzian, Hookean, NormalLaw, PowerLaw};
@@ -52,6 +55,7 @@ pub use pair::{
     PairForces, PairState, WallForces, effective_mass, pair_diameter, pair_forces, wall_forces,
 };
 pub use space::{Angular, Dim2, Dim3, Linear, Space, Vec2, Vec3, Vector};
+pub use spec::{LawSpec, LawVisitor, NormalKind};
 pub use tangential::{CundallStrack, Frictionless, TangentialLaw, TangentialSpring};
 
 /// Frictionless Hookean grains with viscous normal damping (the paper's 2D law).

@@ -74,6 +74,12 @@ pub trait Space: Copy + Debug + Default + PartialEq + Send + Sync + 'static {
     fn norm_squared(v: &Self::Vector) -> f64 {
         Self::dot(v, v)
     }
+    /// Number of components of an angular quantity: 1 in 2D, 3 in 3D.
+    const ANGULAR_DIM: usize;
+    /// Component `k` of an angular quantity (2D: `k = 0` is ω_z).
+    fn angular_component(w: &Self::Angular, k: usize) -> f64;
+    /// Builds an angular quantity from its components.
+    fn angular_from_fn(f: impl FnMut(usize) -> f64) -> Self::Angular;
     /// `ω · ω` for an angular quantity (for rotational kinetic energy).
     fn angular_norm_squared(w: &Self::Angular) -> f64;
     /// Velocity of a point at offset `r` on a body spinning at `ω`: `ω × r`.
@@ -136,6 +142,15 @@ impl Space for Dim2 {
     fn dot(a: &Vec2, b: &Vec2) -> f64 {
         a.x * b.x + a.y * b.y
     }
+    const ANGULAR_DIM: usize = 1;
+    #[inline(always)]
+    fn angular_component(w: &f64, _k: usize) -> f64 {
+        *w
+    }
+    #[inline(always)]
+    fn angular_from_fn(mut f: impl FnMut(usize) -> f64) -> f64 {
+        f(0)
+    }
     #[inline(always)]
     fn angular_norm_squared(w: &f64) -> f64 {
         w * w
@@ -193,6 +208,15 @@ impl Space for Dim3 {
     #[inline(always)]
     fn dot(a: &Vec3, b: &Vec3) -> f64 {
         a.x * b.x + a.y * b.y + a.z * b.z
+    }
+    const ANGULAR_DIM: usize = 3;
+    #[inline(always)]
+    fn angular_component(w: &Vec3, k: usize) -> f64 {
+        w[k]
+    }
+    #[inline(always)]
+    fn angular_from_fn(f: impl FnMut(usize) -> f64) -> Vec3 {
+        Self::from_fn(f)
     }
     #[inline(always)]
     fn angular_norm_squared(w: &Vec3) -> f64 {

@@ -47,4 +47,4 @@ pub use domain::{Domain, Wall};
 pub use error::DemError;
 pub use parallel::Parallelism;
 pub use particles::Particles;
-pub use simulation::{Config, ParticlesGuard, Simulation, Stats};
+pub use simulation::{Config, ContactRecord, ParticlesGuard, Partner, Simulation, Stats};

@@ -474,10 +474,97 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
         c
     }
 
+    /// Every touching contact at the current state, with the force on `i`.
+    ///
+    /// Forces are recomputed from the current positions and velocities with
+    /// a *copy* of each contact's history (the history is not advanced), so
+    /// they equal the forces of the last step up to the last `v_t dt` of the
+    /// tangential springs. Meant for diagnostics (stress, coordination,
+    /// snapshots), not for the time loop.
+    pub fn contacts(&self) -> Vec<ContactRecord<S>> {
+        use contact_laws::{PairState, effective_mass, pair_forces, wall_forces};
+        let p = &self.particles;
+        let l = &self.list;
+        let dt = self.config.dt;
+        let mut out = Vec::new();
+        for i in 0..p.len() {
+            for k in l.offsets[i] as usize..l.offsets[i + 1] as usize {
+                let j = l.partners[k] as usize;
+                let state = PairState {
+                    separation: self.domain.separation(&p.position[i], &p.position[j]),
+                    radii: [p.radius[i], p.radius[j]],
+                    velocities: [p.velocity[i], p.velocity[j]],
+                    angular_velocities: [p.angular_velocity[i], p.angular_velocity[j]],
+                    effective_mass: effective_mass(p.mass[i], p.mass[j]),
+                };
+                let mut h = l.history[k];
+                if let Some(f) = pair_forces(&self.law, &state, dt, &mut h) {
+                    let dist = S::norm_squared(&state.separation).sqrt();
+                    out.push(ContactRecord {
+                        i,
+                        partner: Partner::Particle(j),
+                        force: f.force,
+                        overlap: f.overlap,
+                        normal: state.separation * (1.0 / dist),
+                    });
+                }
+            }
+            for k in l.wall_offsets[i] as usize..l.wall_offsets[i + 1] as usize {
+                let w = l.wall_ids[k] as usize;
+                let wall = &self.domain.walls[w];
+                let mut h = l.wall_history[k];
+                if let Some(f) = wall_forces(
+                    &self.law,
+                    &wall.normal,
+                    wall.distance(&p.position[i]),
+                    p.radius[i],
+                    &p.velocity[i],
+                    &p.angular_velocity[i],
+                    p.mass[i],
+                    dt,
+                    &mut h,
+                ) {
+                    out.push(ContactRecord {
+                        i,
+                        partner: Partner::Wall(w),
+                        force: f.force,
+                        overlap: f.overlap,
+                        normal: wall.normal,
+                    });
+                }
+            }
+        }
+        out
+    }
+
     /// Takes the particles back out.
     pub fn into_particles(self) -> Particles<S> {
         self.particles
     }
+}
+
+/// What a particle touches.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Partner {
+    /// Another particle, by current array index.
+    Particle(usize),
+    /// A wall, by its index in [`Domain::walls`].
+    Wall(usize),
+}
+
+/// One touching contact (see [`Simulation::contacts`]).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct ContactRecord<S: Space> {
+    /// Array index of the first particle.
+    pub i: usize,
+    /// What it touches (a particle feels `−force`).
+    pub partner: Partner,
+    /// Force on `i`.
+    pub force: S::Vector,
+    /// Overlap `δ > 0`.
+    pub overlap: f64,
+    /// Unit normal pointing from the partner towards `i`.
+    pub normal: S::Vector,
 }
 
 /// Mutable access to a simulation's particles; on drop the particles are

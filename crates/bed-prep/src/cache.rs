@@ -1,0 +1,101 @@
+//! A cache of beds keyed by a hash of their specification.
+
+use std::path::{Path, PathBuf};
+
+use dem_core::{Parallelism, Space};
+
+use crate::Bed;
+use crate::error::BedError;
+use crate::file::FORMAT_VERSION;
+use crate::settle::{Progress, settle};
+use crate::spec::BedSpec;
+
+/// The cache key of a spec: 16 hex digits of FNV-1a-64 over the bed-format
+/// version and the postcard encoding of the spec. Every field of the spec
+/// (and nothing else: not the thread count, which cannot change the bed)
+/// enters the key.
+pub fn cache_key(spec: &BedSpec) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut feed = |bytes: &[u8]| {
+        for &b in bytes {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    feed(&FORMAT_VERSION.to_le_bytes());
+    feed(&postcard::to_stdvec(spec).expect("a spec always encodes"));
+    format!("{h:016x}")
+}
+
+/// Beds stored as `<dir>/<key>.bed` (+ `.bed.json`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct BedCache {
+    dir: PathBuf,
+}
+
+impl BedCache {
+    /// A cache in `dir` (created when first written).
+    pub fn new(dir: impl Into<PathBuf>) -> Self {
+        Self { dir: dir.into() }
+    }
+
+    /// The default cache: `$GRANIMPACT_CACHE`, else `$XDG_CACHE_HOME/granimpact/beds`,
+    /// else `$HOME/.cache/granimpact/beds`, else `./.granimpact-cache/beds`.
+    pub fn default_location() -> Self {
+        let base = std::env::var_os("GRANIMPACT_CACHE")
+            .map(PathBuf::from)
+            .unwrap_or_else(|| {
+                std::env::var_os("XDG_CACHE_HOME")
+                    .map(|x| PathBuf::from(x).join("granimpact"))
+                    .or_else(|| {
+                        std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cache/granimpact"))
+                    })
+                    .unwrap_or_else(|| PathBuf::from(".granimpact-cache"))
+                    .join("beds")
+            });
+        Self::new(base)
+    }
+
+    /// The folder.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Where the bed of `spec` is (or would be) stored.
+    pub fn path(&self, spec: &BedSpec) -> PathBuf {
+        self.dir.join(format!("{}.bed", cache_key(spec)))
+    }
+
+    /// The cached bed of `spec`, if present and readable with the same spec.
+    pub fn get<S: Space>(&self, spec: &BedSpec) -> Result<Option<Bed<S>>, BedError> {
+        let path = self.path(spec);
+        if !path.exists() {
+            return Ok(None);
+        }
+        let bed = Bed::<S>::load(&path)?;
+        if &bed.spec != spec {
+            // A hash collision, or a file put there by hand: never use it.
+            return Err(crate::error::file_error(
+                &path,
+                "cached bed has a different spec than its key says",
+            ));
+        }
+        Ok(Some(bed))
+    }
+
+    /// The bed of `spec`: from the cache if there, else made, stored and
+    /// returned. The flag says whether it came from the cache.
+    pub fn get_or_make<S: Space>(
+        &self,
+        spec: &BedSpec,
+        parallelism: Parallelism,
+        progress: impl FnMut(&Progress),
+    ) -> Result<(Bed<S>, bool), BedError> {
+        if let Some(bed) = self.get::<S>(spec)? {
+            return Ok((bed, true));
+        }
+        let bed = settle::<S>(spec, parallelism, progress)?;
+        bed.save(&self.path(spec))?;
+        Ok((bed, false))
+    }
+}

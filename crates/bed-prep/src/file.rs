@@ -1,0 +1,269 @@
+//! Bed files: a versioned, checksummed binary file plus a JSON sidecar.
+//!
+//! Binary layout (little-endian):
+//!
+//! | bytes | content |
+//! |---|---|
+//! | 0–7 | magic `GRANBED\0` |
+//! | 8–11 | format version (`u32`, currently [`FORMAT_VERSION`]) |
+//! | 12–19 | payload length in bytes (`u64`) |
+//! | 20–23 | CRC-32 (IEEE) of the payload (`u32`) |
+//! | 24– | payload: postcard encoding of the spec, metrics, code version and the particle arrays in id order |
+//!
+//! The sidecar (`<name>.json`) holds the same spec and metrics, the code
+//! version and the cache key, for people and scripts. Tangential contact
+//! history is not stored: a frictional bed starts a new run with relaxed
+//! springs (its forces then differ from the settled ones by at most μ f_n per
+//! contact until the springs reload; settle briefly if that matters).
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use dem_core::{Particles, Space};
+use serde::{Deserialize, Serialize};
+
+use crate::Bed;
+use crate::error::{BedError, file_error, io_error};
+use crate::metrics::BedMetrics;
+use crate::spec::BedSpec;
+
+/// First eight bytes of every bed file.
+pub const MAGIC: [u8; 8] = *b"GRANBED\0";
+/// Version of the binary layout and payload written by this build.
+pub const FORMAT_VERSION: u32 = 1;
+const HEADER: usize = 24;
+
+/// The version of this code, recorded in every file.
+pub const CODE_VERSION: &str = env!("CARGO_PKG_VERSION");
+
+#[derive(Serialize, Deserialize)]
+struct Payload {
+    dimension: u8,
+    code_version: String,
+    spec: BedSpec,
+    metrics: BedMetrics,
+    radius: Vec<f64>,
+    mass: Vec<f64>,
+    position: Vec<f64>,
+    velocity: Vec<f64>,
+    spin: Vec<f64>,
+}
+
+/// The JSON sidecar.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Metadata {
+    /// [`FORMAT_VERSION`] of the binary file.
+    pub format_version: u32,
+    /// Version of the code that made the bed.
+    pub code_version: String,
+    /// Cache key of the spec (see [`crate::cache_key`]).
+    pub key: String,
+    /// Number of grains.
+    pub grains: usize,
+    /// The specification.
+    pub spec: BedSpec,
+    /// The metrics.
+    pub metrics: BedMetrics,
+}
+
+/// CRC-32 (IEEE 802.3, reflected, polynomial 0xEDB88320).
+pub fn crc32(bytes: &[u8]) -> u32 {
+    let mut table = [0u32; 256];
+    for (i, t) in table.iter_mut().enumerate() {
+        let mut c = i as u32;
+        for _ in 0..8 {
+            c = if c & 1 != 0 {
+                0xEDB8_8320 ^ (c >> 1)
+            } else {
+                c >> 1
+            };
+        }
+        *t = c;
+    }
+    let mut crc = 0xFFFF_FFFFu32;
+    for &b in bytes {
+        crc = table[((crc ^ b as u32) & 0xFF) as usize] ^ (crc >> 8);
+    }
+    !crc
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same
+/// folder, flushed and synced, then renamed over `path`.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), BedError> {
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir).map_err(|e| io_error(dir, e))?;
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp: PathBuf = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(io_error(path, e));
+    }
+    Ok(())
+}
+
+fn flatten<S: Space>(v: &[S::Vector]) -> Vec<f64> {
+    v.iter()
+        .flat_map(|x| (0..S::DIM).map(move |k| S::component(x, k)))
+        .collect()
+}
+
+impl<S: Space> Bed<S> {
+    /// Encodes the bed file (header + payload).
+    pub fn to_bytes(&self) -> Result<Vec<u8>, BedError> {
+        let p = &self.particles;
+        let order: Vec<usize> = (0..p.len() as u32)
+            .map(|id| p.index_of(id).expect("dense ids"))
+            .collect();
+        let pick = |v: &[f64]| order.iter().map(|&i| v[i]).collect::<Vec<_>>();
+        let pick_vec =
+            |v: &[S::Vector]| flatten::<S>(&order.iter().map(|&i| v[i]).collect::<Vec<_>>());
+        let spin: Vec<f64> = order
+            .iter()
+            .flat_map(|&i| {
+                let w = p.angular_velocities()[i];
+                (0..S::ANGULAR_DIM).map(move |k| S::angular_component(&w, k))
+            })
+            .collect();
+        let payload = Payload {
+            dimension: S::DIM as u8,
+            code_version: CODE_VERSION.to_string(),
+            spec: self.spec.clone(),
+            metrics: self.metrics.clone(),
+            radius: pick(p.radii()),
+            mass: pick(p.masses()),
+            position: pick_vec(p.positions()),
+            velocity: pick_vec(p.velocities()),
+            spin,
+        };
+        let body = postcard::to_stdvec(&payload)
+            .map_err(|e| file_error(Path::new("<memory>"), format!("cannot encode bed: {e}")))?;
+        let mut out = Vec::with_capacity(HEADER + body.len());
+        out.extend_from_slice(&MAGIC);
+        out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+        out.extend_from_slice(&(body.len() as u64).to_le_bytes());
+        out.extend_from_slice(&crc32(&body).to_le_bytes());
+        out.extend_from_slice(&body);
+        Ok(out)
+    }
+
+    /// Decodes a bed file; `path` only labels errors.
+    pub fn from_bytes(bytes: &[u8], path: &Path) -> Result<Self, BedError> {
+        if bytes.len() < HEADER {
+            return Err(file_error(
+                path,
+                format!(
+                    "truncated: {} bytes, a bed file header has {HEADER}",
+                    bytes.len()
+                ),
+            ));
+        }
+        if bytes[..8] != MAGIC {
+            return Err(file_error(path, "not a bed file (bad magic)"));
+        }
+        let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
+        if version != FORMAT_VERSION {
+            return Err(file_error(
+                path,
+                format!("bed format version {version}; this build reads version {FORMAT_VERSION}"),
+            ));
+        }
+        let len = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes"));
+        let have = (bytes.len() - HEADER) as u64;
+        if len != have {
+            return Err(file_error(
+                path,
+                if len > have {
+                    format!("truncated: payload of {len} bytes announced, {have} present")
+                } else {
+                    format!("{} trailing bytes after the payload", have - len)
+                },
+            ));
+        }
+        let body = &bytes[HEADER..];
+        let crc = u32::from_le_bytes(bytes[20..24].try_into().expect("4 bytes"));
+        if crc32(body) != crc {
+            return Err(file_error(path, "checksum mismatch: the file is corrupted"));
+        }
+        let payload: Payload = postcard::from_bytes(body)
+            .map_err(|e| file_error(path, format!("malformed payload: {e}")))?;
+        if payload.dimension as usize != S::DIM {
+            return Err(file_error(
+                path,
+                format!("a {}D bed, {}D asked for", payload.dimension, S::DIM),
+            ));
+        }
+        let n = payload.radius.len();
+        let ang = S::ANGULAR_DIM;
+        if payload.mass.len() != n
+            || payload.position.len() != n * S::DIM
+            || payload.velocity.len() != n * S::DIM
+            || payload.spin.len() != n * ang
+        {
+            return Err(file_error(path, "inconsistent array lengths"));
+        }
+        let mut particles = Particles::<S>::new();
+        for i in 0..n {
+            let x = S::from_fn(|k| payload.position[i * S::DIM + k]);
+            let v = S::from_fn(|k| payload.velocity[i * S::DIM + k]);
+            particles
+                .push(x, v, payload.radius[i], payload.mass[i])
+                .map_err(|e| file_error(path, format!("grain {i}: {e}")))?;
+        }
+        for i in 0..n {
+            let w = &payload.spin[i * ang..(i + 1) * ang];
+            particles.angular_velocities_mut()[i] = S::angular_from_fn(|k| w[k]);
+        }
+        payload
+            .spec
+            .validate()
+            .map_err(|e| file_error(path, format!("stored spec: {e}")))?;
+        let domain = crate::generate::container::<S>(&payload.spec)?;
+        Ok(Bed {
+            spec: payload.spec,
+            particles,
+            domain,
+            metrics: payload.metrics,
+        })
+    }
+
+    /// Writes `<path>` (binary, atomically) and `<path>.json` (metadata).
+    pub fn save(&self, path: &Path) -> Result<(), BedError> {
+        write_atomic(path, &self.to_bytes()?)?;
+        let meta = Metadata {
+            format_version: FORMAT_VERSION,
+            code_version: CODE_VERSION.to_string(),
+            key: crate::cache_key(&self.spec),
+            grains: self.particles.len(),
+            spec: self.spec.clone(),
+            metrics: self.metrics.clone(),
+        };
+        let json = serde_json::to_vec_pretty(&meta)
+            .map_err(|e| file_error(path, format!("cannot encode metadata: {e}")))?;
+        write_atomic(&sidecar(path), &json)
+    }
+
+    /// Reads a bed file written by [`Bed::save`].
+    pub fn load(path: &Path) -> Result<Self, BedError> {
+        let bytes = std::fs::read(path).map_err(|e| io_error(path, e))?;
+        Self::from_bytes(&bytes, path)
+    }
+}
+
+/// `<path>.json`.
+pub fn sidecar(path: &Path) -> PathBuf {
+    let mut s = path.as_os_str().to_owned();
+    s.push(".json");
+    PathBuf::from(s)
+}

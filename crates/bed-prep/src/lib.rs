@@ -1,0 +1,48 @@
+//! Gravitationally settled granular beds for DEM impact simulations, in 2D
+//! (disks) and 3D (spheres): generated from a [`BedSpec`], settled until a
+//! documented static criterion holds ([`Protocol`]), measured
+//! ([`BedMetrics`]), stored in versioned checksummed files with a JSON
+//! sidecar, cached by a hash of the spec ([`BedCache`]), and exchanged with
+//! LAMMPS ([`lammps::DataFile`]).
+//!
+//! ```no_run
+//! use bed_prep::{BedCache, BedSpec};
+//! use dem_core::{Dim2, Parallelism};
+//! // The paper's 10,000-disk bed, made once and then read from the cache.
+//! let spec = BedSpec::paper_2d(10_000);
+//! let (bed, cached) = BedCache::default_location()
+//!     .get_or_make::<Dim2>(&spec, Parallelism::default(), |p| eprintln!("{p:?}"))?;
+//! println!("φ = {:.3}, Z = {:.2}, cached: {cached}", bed.metrics.packing_fraction, bed.metrics.coordination);
+//! # Ok::<(), bed_prep::BedError>(())
+//! ```
+
+pub mod cache;
+pub mod error;
+pub mod file;
+pub mod generate;
+pub mod lammps;
+pub mod metrics;
+pub mod settle;
+pub mod spec;
+
+use dem_core::{Domain, Particles, Space};
+
+pub use cache::{BedCache, cache_key};
+pub use error::BedError;
+pub use file::{FORMAT_VERSION, Metadata};
+pub use metrics::{BedMetrics, StressSample};
+pub use settle::{Phase, Progress, contact_time, settle};
+pub use spec::{BedSpec, Placement, Protocol, Sides, SizeDistribution};
+
+/// A settled bed: its spec, the grains, the container and the metrics.
+#[derive(Clone, Debug)]
+pub struct Bed<S: Space> {
+    /// What made it.
+    pub spec: BedSpec,
+    /// The grains, at rest.
+    pub particles: Particles<S>,
+    /// The container (floor, side walls or periodic axes).
+    pub domain: Domain<S>,
+    /// Quality numbers.
+    pub metrics: BedMetrics,
+}

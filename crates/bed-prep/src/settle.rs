@@ -1,0 +1,295 @@
+//! Settling a loose column into a static bed (see [`crate::Protocol`]).
+
+use std::ops::ControlFlow;
+
+use contact_laws::{
+    ContactLaw, Hertzian, Hookean, LawSpec, LawVisitor, NormalKind, PowerLaw, Viscous,
+    binary_collision,
+};
+use dem_core::{Config, Parallelism, Simulation, Space};
+
+use crate::Bed;
+use crate::error::BedError;
+use crate::generate::{container, initial_grains};
+use crate::metrics::{BedMetrics, static_numbers};
+use crate::spec::BedSpec;
+
+/// Phases of the protocol, for progress reports.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// Free fall of the loose column.
+    Fall,
+    /// Background drag on.
+    Damp,
+    /// Gravity moving to the bed's value.
+    Ramp,
+    /// Drag being removed.
+    Release,
+    /// No drag: checking the static criterion.
+    Verify,
+}
+
+/// A progress report, sent every few thousand steps.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Progress {
+    /// Current phase.
+    pub phase: Phase,
+    /// Steps so far.
+    pub step: u64,
+    /// Kinetic energy per grain in `m̄ g d̄`.
+    pub kinetic: f64,
+    /// Largest speed in `sqrt(g d̄)`.
+    pub max_speed: f64,
+    /// Force-balance residual.
+    pub residual: f64,
+}
+
+/// Contact time of a head-on collision of two grains of diameter `d` and
+/// mass `m` at relative speed `v` under `law` (numerically, for any α).
+pub fn contact_time<S: Space>(law: &LawSpec, d: f64, m: f64, v: f64) -> f64 {
+    let damping = Viscous {
+        gamma_n: law.gamma_n,
+    };
+    let m_eff = 0.5 * m;
+    match law.normal_kind() {
+        NormalKind::Hookean => {
+            binary_collision::<S, _>(
+                &Hookean {
+                    modulus: law.modulus,
+                },
+                &damping,
+                d,
+                m_eff,
+                v,
+            )
+            .duration
+        }
+        NormalKind::Hertzian => {
+            binary_collision::<S, _>(
+                &Hertzian {
+                    modulus: law.modulus,
+                },
+                &damping,
+                d,
+                m_eff,
+                v,
+            )
+            .duration
+        }
+        NormalKind::PowerLaw => {
+            binary_collision::<S, _>(
+                &PowerLaw {
+                    modulus: law.modulus,
+                    alpha: law.alpha,
+                },
+                &damping,
+                d,
+                m_eff,
+                v,
+            )
+            .duration
+        }
+    }
+}
+
+/// Makes the bed of `spec`: initial placement, then the settling protocol
+/// until the static criterion holds. `progress` is called every 2000 steps.
+/// The result does not depend on `parallelism`.
+pub fn settle<S: Space>(
+    spec: &BedSpec,
+    parallelism: Parallelism,
+    progress: impl FnMut(&Progress),
+) -> Result<Bed<S>, BedError> {
+    spec.validate()?;
+    spec.law.visit::<S, _>(Settler {
+        spec,
+        parallelism,
+        progress,
+    })?
+}
+
+struct Settler<'a, F> {
+    spec: &'a BedSpec,
+    parallelism: Parallelism,
+    progress: F,
+}
+
+impl<S: Space, F: FnMut(&Progress)> LawVisitor<S> for Settler<'_, F> {
+    type Output = Result<Bed<S>, BedError>;
+    fn visit<L: ContactLaw<S> + Copy + core::fmt::Debug + 'static>(self, law: L) -> Self::Output {
+        run_protocol::<S, L, F>(self.spec, law, self.parallelism, self.progress)
+    }
+}
+
+fn down<S: Space>(g: f64) -> S::Vector {
+    S::from_fn(|k| if k + 1 == S::DIM { -g } else { 0.0 })
+}
+
+fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
+    spec: &BedSpec,
+    law: L,
+    parallelism: Parallelism,
+    mut progress: F,
+) -> Result<Bed<S>, BedError> {
+    let particles = initial_grains::<S>(spec)?;
+    let domain = container::<S>(spec)?;
+    let n = particles.len() as f64;
+    let d_mean = particles.radii().iter().sum::<f64>() * 2.0 / n;
+    let m_mean = particles.masses().iter().sum::<f64>() / n;
+    let d_min = particles
+        .radii()
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min)
+        * 2.0;
+    let m_min = particles
+        .masses()
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    let top = particles
+        .positions()
+        .iter()
+        .map(|x| S::component(x, S::DIM - 1))
+        .fold(0.0, f64::max);
+    let p = &spec.protocol;
+    let g_prep = p.prep_gravity.unwrap_or(spec.gravity);
+    let g_max = g_prep.max(spec.gravity);
+    // Time step from the fastest collision expected: grains falling from the
+    // top of the column.
+    let v_fall = (2.0 * g_max * top).sqrt().max(1e-6);
+    let t_c = contact_time::<S>(&spec.law, d_min, m_min, v_fall);
+    if !t_c.is_finite() {
+        return Err(crate::error::invalid(
+            "law.gamma_n",
+            spec.law.gamma_n,
+            "small enough that two grains separate",
+        ));
+    }
+    let dt = p.dt_fraction * t_c;
+    let t_g = |g: f64| (d_mean / g).sqrt();
+    let cfg = Config::<S>::new(dt)
+        .with_gravity(down::<S>(g_prep))
+        .with_skin(0.1 * d_min)
+        .with_parallelism(parallelism);
+    let mut sim = Simulation::new(particles, law, domain, cfg)?;
+    let mut run = Runner {
+        progress: &mut progress,
+        m_mean,
+        d_mean,
+        steps: 0,
+        budget: p.max_steps,
+    };
+
+    // 1. Fall.
+    let fall_steps = (2.0 * (2.0 * top / g_prep).sqrt() / dt).ceil() as u64;
+    run.advance(&mut sim, Phase::Fall, fall_steps, g_prep, |_| false)?;
+
+    // 2. Damp.
+    sim.set_drag(p.drag / t_g(g_prep))?;
+    let ke_limit = 100.0 * p.kinetic_threshold;
+    run.advance(&mut sim, Phase::Damp, u64::MAX, g_prep, |s| {
+        s.step_count() % 50 == 0 && static_numbers(s, g_prep, m_mean, d_mean).0 < ke_limit
+    })?;
+
+    // 3. Ramp gravity.
+    if g_prep != spec.gravity {
+        let ramp_steps = ((p.ramp_time * t_g(spec.gravity.min(g_prep))) / dt).ceil() as u64;
+        let mut k = 0u64;
+        while k < ramp_steps && run.steps < run.budget {
+            k += 1;
+            sim.set_gravity(down::<S>(
+                g_prep + (spec.gravity - g_prep) * k as f64 / ramp_steps as f64,
+            ))?;
+            run.advance(&mut sim, Phase::Ramp, 1, spec.gravity, |_| false)?;
+        }
+        sim.set_gravity(down::<S>(spec.gravity))?;
+    }
+
+    // 4. Release the drag.
+    let g = spec.gravity;
+    let halving = (2.0 * t_g(g) / dt).ceil() as u64;
+    let mut current = p.drag / t_g(g);
+    while current > 1e-3 * p.drag / t_g(g) && run.steps < run.budget {
+        current *= 0.5;
+        sim.set_drag(current)?;
+        run.advance(&mut sim, Phase::Release, halving, g, |_| false)?;
+    }
+    sim.set_drag(0.0)?;
+
+    // 5. Verify the static criterion without drag.
+    let check = |s: &Simulation<S, L>| {
+        let (k, v, r) = static_numbers(s, g, m_mean, d_mean);
+        k < p.kinetic_threshold && v < p.speed_threshold && r < p.force_threshold
+    };
+    let done = check(&sim)
+        || run.advance(&mut sim, Phase::Verify, u64::MAX, g, |s| {
+            s.step_count() % 50 == 0 && check(s)
+        })?;
+    let steps = run.steps;
+    let (kinetic, speed, residual) = static_numbers(&sim, g, m_mean, d_mean);
+    if !done {
+        return Err(BedError::NotSettled {
+            steps,
+            kinetic,
+            kinetic_limit: p.kinetic_threshold,
+            speed,
+            speed_limit: p.speed_threshold,
+            residual,
+            residual_limit: p.force_threshold,
+        });
+    }
+    let metrics = BedMetrics::measure(&sim, spec, steps, dt);
+    let domain = sim.domain().clone();
+    Ok(Bed {
+        spec: spec.clone(),
+        particles: sim.into_particles(),
+        domain,
+        metrics,
+    })
+}
+
+struct Runner<'a, F> {
+    progress: &'a mut F,
+    m_mean: f64,
+    d_mean: f64,
+    steps: u64,
+    budget: u64,
+}
+
+impl<F: FnMut(&Progress)> Runner<'_, F> {
+    /// Runs up to `count` steps (within the budget) or until `stop` holds;
+    /// returns whether `stop` ended it.
+    fn advance<S: Space, L: ContactLaw<S>>(
+        &mut self,
+        sim: &mut Simulation<S, L>,
+        phase: Phase,
+        count: u64,
+        g: f64,
+        mut stop: impl FnMut(&Simulation<S, L>) -> bool,
+    ) -> Result<bool, BedError> {
+        let mut stopped = false;
+        let (m, d) = (self.m_mean, self.d_mean);
+        let progress = &mut *self.progress;
+        let taken = sim.run(count.min(self.budget.saturating_sub(self.steps)), |s| {
+            if s.step_count() % 2000 == 0 {
+                let (kinetic, max_speed, residual) = static_numbers(s, g, m, d);
+                progress(&Progress {
+                    phase,
+                    step: s.step_count(),
+                    kinetic,
+                    max_speed,
+                    residual,
+                });
+            }
+            if stop(s) {
+                stopped = true;
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        })?;
+        self.steps += taken;
+        Ok(stopped)
+    }
+}

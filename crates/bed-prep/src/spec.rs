@@ -1,0 +1,319 @@
+//! [`BedSpec`]: everything that determines a bed, as plain serialisable
+//! data. Two equal specifications give bitwise-identical beds, so the
+//! specification (with the bed-format version) is the cache key.
+
+use contact_laws::LawSpec;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{BedError, invalid};
+
+/// Grain diameters.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum SizeDistribution {
+    /// `round(N · small_fraction)` grains of `diameter`, the rest of
+    /// `ratio · diameter`, in random order (default: half d, half 1.4 d).
+    Bidisperse {
+        /// Small diameter (> 0).
+        diameter: f64,
+        /// Large/small diameter ratio (≥ 1).
+        ratio: f64,
+        /// Fraction of small grains by number, in [0, 1].
+        small_fraction: f64,
+    },
+    /// Uniform in `[d (1 − spread), d (1 + spread)]`.
+    Spread {
+        /// Mean diameter (> 0).
+        diameter: f64,
+        /// Relative half-width, in [0, 1).
+        spread: f64,
+    },
+    /// Exactly these diameters, cycled if fewer than the grains.
+    List {
+        /// Diameters (each > 0, at least one).
+        diameters: Vec<f64>,
+    },
+}
+
+impl Default for SizeDistribution {
+    fn default() -> Self {
+        SizeDistribution::Bidisperse {
+            diameter: 1.0,
+            ratio: 1.4,
+            small_fraction: 0.5,
+        }
+    }
+}
+
+/// How the container is closed sideways (the bottom is always a wall).
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Sides {
+    /// Plane side walls, with the grains' contact law.
+    Walls,
+    /// Periodic horizontal axes.
+    #[default]
+    Periodic,
+}
+
+/// The loose initial placement, before settling.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Placement {
+    /// A square/cubic lattice of spacing 1.05 × largest diameter, each grain
+    /// jittered inside its site.
+    #[default]
+    Lattice,
+    /// Random sequential addition without overlap in a column at packing
+    /// fraction 0.35 (2D) or 0.25 (3D).
+    Random,
+}
+
+/// The settling protocol and its static criterion.
+///
+/// Units: `t_g = sqrt(d̄/g)`, with `d̄` the mean diameter and `g` the bed's
+/// gravity (`prep_gravity` while it applies). Phases:
+/// 1. *fall* under `prep_gravity` (or `gravity`) with no drag, for twice
+///    the free-fall time of the top of the initial column;
+/// 2. *damp*: background drag `drag / t_g` until the kinetic energy per
+///    grain is below 100 × `kinetic_threshold`;
+/// 3. *ramp* (only if `prep_gravity` differs from `gravity`): gravity moves
+///    linearly to `gravity` over `ramp_time` `t_g`, drag still on (a sudden
+///    change releases stored elastic energy and can fluidise the bed);
+/// 4. *release*: the drag halves every 2 `t_g` down to 1/1000 and is then
+///    switched off;
+/// 5. *verify*: no drag; every 50 steps the static criterion is checked —
+///    kinetic energy per grain < `kinetic_threshold` · m̄ g d̄, largest speed
+///    < `speed_threshold` · sqrt(g d̄), and force-balance residual
+///    Σ|F_i + m_i g| / Σ m_i g < `force_threshold`.
+///
+/// If `max_steps` run out first, preparation fails with the numbers reached.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Protocol {
+    /// Time step as a fraction of the smallest binary contact time (0, 0.2].
+    pub dt_fraction: f64,
+    /// Gravity to settle under before ramping to the bed's gravity (> 0).
+    pub prep_gravity: Option<f64>,
+    /// Duration of the gravity ramp, in `t_g` (> 0).
+    pub ramp_time: f64,
+    /// Drag rate during the damp phase, in `1/t_g` (> 0).
+    pub drag: f64,
+    /// Kinetic energy per grain, in `m̄ g d̄` (> 0).
+    pub kinetic_threshold: f64,
+    /// Largest grain speed, in `sqrt(g d̄)` (> 0).
+    pub speed_threshold: f64,
+    /// Force-balance residual (> 0).
+    pub force_threshold: f64,
+    /// Step budget (≥ 1).
+    pub max_steps: u64,
+}
+
+impl Default for Protocol {
+    fn default() -> Self {
+        Self {
+            dt_fraction: 1.0 / 50.0,
+            prep_gravity: None,
+            ramp_time: 50.0,
+            drag: 2.0,
+            kinetic_threshold: 1e-8,
+            speed_threshold: 1e-3,
+            force_threshold: 1e-3,
+            max_steps: 10_000_000,
+        }
+    }
+}
+
+/// Everything that determines a bed.
+///
+/// ```
+/// use bed_prep::BedSpec;
+/// let spec = BedSpec::paper_2d(400);
+/// spec.validate()?;
+/// assert_eq!(spec.dimension, 2);
+/// # Ok::<(), bed_prep::BedError>(())
+/// ```
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BedSpec {
+    /// 2 (disks) or 3 (spheres).
+    pub dimension: u8,
+    /// Number of grains (≥ 1).
+    pub grains: usize,
+    /// Horizontal extent along x (> 0).
+    pub width: f64,
+    /// Horizontal extent along y in 3D (> 0; ignored in 2D).
+    #[serde(default)]
+    pub depth: f64,
+    /// Side walls or periodic sides.
+    #[serde(default)]
+    pub sides: Sides,
+    /// Grain diameters.
+    #[serde(default)]
+    pub sizes: SizeDistribution,
+    /// Mass per area σ_g (2D) or per volume ρ_g (3D) (> 0).
+    pub density: f64,
+    /// Grain–grain (and grain–wall) contact law.
+    pub law: LawSpec,
+    /// Gravitational acceleration of the finished bed (> 0), along −y (2D)
+    /// or −z (3D).
+    pub gravity: f64,
+    /// Seed of the portable RNG (PCG-64) used for sizes and placement.
+    pub seed: u64,
+    /// Initial placement.
+    #[serde(default)]
+    pub placement: Placement,
+    /// Settling protocol.
+    #[serde(default)]
+    pub protocol: Protocol,
+}
+
+fn positive(field: &'static str, v: f64) -> Result<(), BedError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, v, "finite and > 0"))
+    }
+}
+
+impl BedSpec {
+    /// The paper's 2D bed: `n` bidisperse disks (d = 1, 1.4), σ_g = 1,
+    /// K = 785, frictionless Hookean, e_n = 0.5 for two small grains,
+    /// g = 0.1, periodic sides, width chosen for a bed about as deep as wide
+    /// (√(1.3 n) for the 10,000-disk bed: 114 d).
+    pub fn paper_2d(n: usize) -> Self {
+        let m = <contact_laws::Dim2 as contact_laws::Space>::ball_measure(1.0);
+        let law = LawSpec::from_restitution::<contact_laws::Dim2>(
+            785.0,
+            1.0,
+            0.5,
+            0.0,
+            1.0,
+            0.5 * m,
+            1.0,
+        )
+        .expect("valid constants");
+        Self {
+            dimension: 2,
+            grains: n,
+            width: (1.3 * n as f64).sqrt().round().max(8.0),
+            depth: 0.0,
+            sides: Sides::Periodic,
+            sizes: SizeDistribution::default(),
+            density: 1.0,
+            law,
+            gravity: 0.1,
+            seed: 1,
+            placement: Placement::Lattice,
+            protocol: Protocol::default(),
+        }
+    }
+
+    /// A 3D bed of `n` bidisperse spheres (d = 1, 1.4), ρ_g = 1, E* = 1e4,
+    /// frictional (μ = 0.5) Hertzian, e_n = 0.5 for two small grains at
+    /// speed 1, g = 1 (prestress ρ g d/E* = 1e-4, close to the 2D scene's),
+    /// periodic sides, a square base about twice as wide as deep.
+    pub fn paper_3d(n: usize) -> Self {
+        let m = <contact_laws::Dim3 as contact_laws::Space>::ball_measure(1.0);
+        let law = LawSpec::from_restitution::<contact_laws::Dim3>(
+            1.0e4,
+            1.5,
+            0.5,
+            0.5,
+            1.0,
+            0.5 * m,
+            1.0,
+        )
+        .expect("valid constants");
+        let width = (2.0 * n as f64).powf(1.0 / 3.0).round().max(8.0);
+        Self {
+            dimension: 3,
+            grains: n,
+            width,
+            depth: width,
+            sides: Sides::Periodic,
+            sizes: SizeDistribution::default(),
+            density: 1.0,
+            law,
+            gravity: 1.0,
+            seed: 1,
+            placement: Placement::Lattice,
+            protocol: Protocol::default(),
+        }
+    }
+
+    /// Checks every field; the error names the field and its allowed range.
+    pub fn validate(&self) -> Result<(), BedError> {
+        if self.dimension != 2 && self.dimension != 3 {
+            return Err(invalid("dimension", self.dimension, "2 or 3"));
+        }
+        if self.grains == 0 || self.grains > 100_000_000 {
+            return Err(invalid("grains", self.grains, "in 1..=100000000"));
+        }
+        positive("width", self.width)?;
+        if self.dimension == 3 {
+            positive("depth", self.depth)?;
+        }
+        positive("density", self.density)?;
+        positive("gravity", self.gravity)?;
+        self.law.validate()?;
+        match &self.sizes {
+            SizeDistribution::Bidisperse {
+                diameter,
+                ratio,
+                small_fraction,
+            } => {
+                positive("sizes.diameter", *diameter)?;
+                if !(ratio.is_finite() && *ratio >= 1.0) {
+                    return Err(invalid("sizes.ratio", ratio, "finite and >= 1"));
+                }
+                if !(0.0..=1.0).contains(small_fraction) {
+                    return Err(invalid("sizes.small_fraction", small_fraction, "in [0, 1]"));
+                }
+            }
+            SizeDistribution::Spread { diameter, spread } => {
+                positive("sizes.diameter", *diameter)?;
+                if !(0.0..1.0).contains(spread) {
+                    return Err(invalid("sizes.spread", spread, "in [0, 1)"));
+                }
+            }
+            SizeDistribution::List { diameters } => {
+                if diameters.is_empty() {
+                    return Err(invalid("sizes.diameters", "[]", "at least one diameter"));
+                }
+                for &d in diameters {
+                    positive("sizes.diameters", d)?;
+                }
+            }
+        }
+        let p = &self.protocol;
+        if !(p.dt_fraction.is_finite() && p.dt_fraction > 0.0 && p.dt_fraction <= 0.2) {
+            return Err(invalid(
+                "protocol.dt_fraction",
+                p.dt_fraction,
+                "in (0, 0.2]",
+            ));
+        }
+        if let Some(g) = p.prep_gravity {
+            positive("protocol.prep_gravity", g)?;
+        }
+        positive("protocol.ramp_time", p.ramp_time)?;
+        positive("protocol.drag", p.drag)?;
+        positive("protocol.kinetic_threshold", p.kinetic_threshold)?;
+        positive("protocol.speed_threshold", p.speed_threshold)?;
+        positive("protocol.force_threshold", p.force_threshold)?;
+        if p.max_steps == 0 {
+            return Err(invalid("protocol.max_steps", 0, ">= 1"));
+        }
+        Ok(())
+    }
+
+    /// Horizontal extents: `[width]` (2D) or `[width, depth]` (3D).
+    pub fn horizontal(&self) -> Vec<f64> {
+        if self.dimension == 2 {
+            vec![self.width]
+        } else {
+            vec![self.width, self.depth]
+        }
+    }
+}
