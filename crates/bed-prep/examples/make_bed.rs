@@ -62,7 +62,7 @@ fn main() -> Result<(), BedError> {
     let cache = BedCache::default_location();
     let start = Instant::now();
     let progress = |p: &bed_prep::Progress| {
-        if p.step % 20_000 == 0 {
+        if p.step.is_multiple_of(20_000) {
             eprintln!(
                 "  {:?} step {} KE {:.2e} vmax {:.2e} residual {:.2e}",
                 p.phase, p.step, p.kinetic, p.max_speed, p.residual

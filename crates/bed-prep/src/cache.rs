@@ -11,7 +11,8 @@ use crate::settle::{Progress, settle};
 use crate::spec::BedSpec;
 
 /// The cache key of a spec: 16 hex digits of FNV-1a-64 over the bed-format
-/// version and the postcard encoding of the spec. Every field of the spec
+/// version and the spec's JSON encoding (fields in declaration order, numbers
+/// in shortest round-trip form, so equal specs give equal bytes). Every field of the spec
 /// (and nothing else: not the thread count, which cannot change the bed)
 /// enters the key.
 pub fn cache_key(spec: &BedSpec) -> String {
@@ -23,7 +24,11 @@ pub fn cache_key(spec: &BedSpec) -> String {
         }
     };
     feed(&FORMAT_VERSION.to_le_bytes());
-    feed(&postcard::to_stdvec(spec).expect("a spec always encodes"));
+    feed(
+        serde_json::to_string(spec)
+            .expect("a spec always encodes")
+            .as_bytes(),
+    );
     format!("{h:016x}")
 }
 

@@ -8,7 +8,7 @@
 //! | 8–11 | format version (`u32`, currently [`FORMAT_VERSION`]) |
 //! | 12–19 | payload length in bytes (`u64`) |
 //! | 20–23 | CRC-32 (IEEE) of the payload (`u32`) |
-//! | 24– | payload: postcard encoding of the spec, metrics, code version and the particle arrays in id order |
+//! | 24– | payload: postcard encoding of the code version, the spec (as JSON text), the metrics and the particle arrays in id order |
 //!
 //! The sidecar (`<name>.json`) holds the same spec and metrics, the code
 //! version and the cache key, for people and scripts. Tangential contact
@@ -40,7 +40,8 @@ pub const CODE_VERSION: &str = env!("CARGO_PKG_VERSION");
 struct Payload {
     dimension: u8,
     code_version: String,
-    spec: BedSpec,
+    /// The spec as JSON (postcard cannot decode its tagged enums).
+    spec: String,
     metrics: BedMetrics,
     radius: Vec<f64>,
     mass: Vec<f64>,
@@ -139,7 +140,9 @@ impl<S: Space> Bed<S> {
         let payload = Payload {
             dimension: S::DIM as u8,
             code_version: CODE_VERSION.to_string(),
-            spec: self.spec.clone(),
+            spec: serde_json::to_string(&self.spec).map_err(|e| {
+                file_error(Path::new("<memory>"), format!("cannot encode spec: {e}"))
+            })?,
             metrics: self.metrics.clone(),
             radius: pick(p.radii()),
             mass: pick(p.masses()),
@@ -225,13 +228,13 @@ impl<S: Space> Bed<S> {
             let w = &payload.spin[i * ang..(i + 1) * ang];
             particles.angular_velocities_mut()[i] = S::angular_from_fn(|k| w[k]);
         }
-        payload
-            .spec
-            .validate()
+        let spec: BedSpec = serde_json::from_str(&payload.spec)
             .map_err(|e| file_error(path, format!("stored spec: {e}")))?;
-        let domain = crate::generate::container::<S>(&payload.spec)?;
+        spec.validate()
+            .map_err(|e| file_error(path, format!("stored spec: {e}")))?;
+        let domain = crate::generate::container::<S>(&spec)?;
         Ok(Bed {
-            spec: payload.spec,
+            spec,
             particles,
             domain,
             metrics: payload.metrics,

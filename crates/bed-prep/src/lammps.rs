@@ -15,6 +15,27 @@ use dem_core::{Particles, Space};
 
 use crate::error::{BedError, file_error, io_error};
 
+/// Section names LAMMPS writes in data files.
+const SECTIONS: [&str; 17] = [
+    "Atoms",
+    "Velocities",
+    "Masses",
+    "Ellipsoids",
+    "Lines",
+    "Triangles",
+    "Bodies",
+    "Bonds",
+    "Angles",
+    "Dihedrals",
+    "Impropers",
+    "Pair Coeffs",
+    "PairIJ Coeffs",
+    "Bond Coeffs",
+    "Angle Coeffs",
+    "Dihedral Coeffs",
+    "Improper Coeffs",
+];
+
 /// One atom of a data file.
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct Atom {
@@ -193,12 +214,8 @@ impl DataFile {
                 bounds[axis] = [num(words[0])?, num(words[1])?];
             } else if words.len() >= 2 && words[words.len() - 1] == "types" {
                 // atom types, bond types, …: nothing to keep.
-            } else if words[0]
-                .chars()
-                .next()
-                .is_some_and(|c| c.is_ascii_alphabetic())
-            {
-                break; // a section name
+            } else if SECTIONS.contains(&line) {
+                break;
             } else if words.len() == 6 && words[3..] == ["xy", "xz", "yz"] {
                 return Err(err(k + 1, "triclinic boxes are not supported".into()));
             } else {
@@ -319,7 +336,13 @@ impl DataFile {
                         atoms[i].w = [f(w[4])?, f(w[5])?, f(w[6])?];
                     }
                 }
-                _ => {} // Other sections (Masses, Pair Coeffs, …) carry nothing we use.
+                s if SECTIONS.contains(&s) => {} // Masses, Pair Coeffs, …: nothing we use.
+                other => {
+                    return Err(err(
+                        body_start.saturating_sub(2).max(1),
+                        format!("unknown section {other:?}"),
+                    ));
+                }
             }
         }
         if atoms.len() != n {

@@ -189,7 +189,7 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
     sim.set_drag(p.drag / t_g(g_prep))?;
     let ke_limit = 100.0 * p.kinetic_threshold;
     run.advance(&mut sim, Phase::Damp, u64::MAX, g_prep, |s| {
-        s.step_count() % 50 == 0 && static_numbers(s, g_prep, m_mean, d_mean).0 < ke_limit
+        s.step_count().is_multiple_of(50) && static_numbers(s, g_prep, m_mean, d_mean).0 < ke_limit
     })?;
 
     // 3. Ramp gravity.
@@ -224,7 +224,7 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
     };
     let done = check(&sim)
         || run.advance(&mut sim, Phase::Verify, u64::MAX, g, |s| {
-            s.step_count() % 50 == 0 && check(s)
+            s.step_count().is_multiple_of(50) && check(s)
         })?;
     let steps = run.steps;
     let (kinetic, speed, residual) = static_numbers(&sim, g, m_mean, d_mean);
@@ -272,7 +272,7 @@ impl<F: FnMut(&Progress)> Runner<'_, F> {
         let (m, d) = (self.m_mean, self.d_mean);
         let progress = &mut *self.progress;
         let taken = sim.run(count.min(self.budget.saturating_sub(self.steps)), |s| {
-            if s.step_count() % 2000 == 0 {
+            if s.step_count().is_multiple_of(2000) {
                 let (kinetic, max_speed, residual) = static_numbers(s, g, m, d);
                 progress(&Progress {
                     phase,

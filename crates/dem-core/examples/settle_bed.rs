@@ -66,7 +66,7 @@ fn main() -> Result<(), DemError> {
     let start = Instant::now();
     let mut settled = false;
     sim.run(400_000, |s| {
-        if s.step_count() % 5000 == 0 {
+        if s.step_count().is_multiple_of(5000) {
             let ke = s.kinetic_energy();
             println!(
                 "{:>8} {:>10.2} {:>12.4e} {:>12.4e} {:>14.6e} {:>9}",

@@ -31,7 +31,7 @@ fn drift<S: Space>(per_row: usize, rows: usize, k: f64, dt: f64, steps: u64) -> 
     let e0 = sim.total_energy();
     let mut worst: f64 = 0.0;
     sim.run(steps, |s| {
-        if s.step_count() % 5 == 0 {
+        if s.step_count().is_multiple_of(5) {
             worst = worst.max((s.total_energy() - e0).abs() / e0);
         }
         ControlFlow::Continue(())

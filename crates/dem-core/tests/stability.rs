@@ -51,8 +51,8 @@ fn a_timestep_far_too_large_stops_the_run_instead_of_exploding() {
     // exponentially. The monitor must stop the run at the step where an
     // overlap passes half a diameter, with that step's finite state in place.
     let mut p = Particles::<Dim2>::new();
-    for k in 0..10 {
-        let v = if k % 2 == 0 { 1e-3 } else { -1e-3 };
+    for k in 0..10u32 {
+        let v = if k.is_multiple_of(2) { 1e-3 } else { -1e-3 };
         p.push(Vec2::new(0.95 * k as f64, 0.0), Vec2::new(v, 0.0), 0.5, 1.0)
             .unwrap();
     }

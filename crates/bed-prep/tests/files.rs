@@ -1,0 +1,298 @@
+//! Bed files, the cache, LAMMPS data files and input validation.
+
+use std::path::Path;
+
+use bed_prep::lammps::DataFile;
+use bed_prep::{Bed, BedCache, BedError, BedSpec, SizeDistribution, cache_key, settle};
+use dem_core::{Dim2, Dim3, Parallelism, Space};
+
+fn small_bed() -> Bed<Dim2> {
+    settle(
+        &BedSpec {
+            seed: 21,
+            ..BedSpec::paper_2d(60)
+        },
+        Parallelism::Threads(2),
+        |_| {},
+    )
+    .unwrap()
+}
+
+fn tempdir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("bed-prep-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn bits<S: Space>(b: &Bed<S>) -> Vec<u64> {
+    let p = &b.particles;
+    let mut out = Vec::new();
+    for id in 0..p.len() as u32 {
+        let i = p.index_of(id).unwrap();
+        for k in 0..S::DIM {
+            out.push(S::component(&p.positions()[i], k).to_bits());
+            out.push(S::component(&p.velocities()[i], k).to_bits());
+        }
+        out.push(p.radii()[i].to_bits());
+        out.push(p.masses()[i].to_bits());
+    }
+    out
+}
+
+#[test]
+fn bed_files_round_trip_and_reject_damage() {
+    let bed = small_bed();
+    let dir = tempdir("files");
+    let path = dir.join("bed.bed");
+    bed.save(&path).unwrap();
+    let back = Bed::<Dim2>::load(&path).unwrap();
+    assert_eq!(bits(&bed), bits(&back));
+    assert_eq!(back.spec, bed.spec);
+    assert_eq!(back.metrics, bed.metrics);
+    // The JSON sidecar is readable and names the key.
+    let meta: bed_prep::Metadata =
+        serde_json::from_slice(&std::fs::read(bed_prep::file::sidecar(&path)).unwrap()).unwrap();
+    assert_eq!(meta.key, cache_key(&bed.spec));
+    assert_eq!(meta.grains, 60);
+
+    let bytes = std::fs::read(&path).unwrap();
+    let reason = |b: &[u8]| match Bed::<Dim2>::from_bytes(b, Path::new("x.bed")) {
+        Err(BedError::File { reason, .. }) => reason,
+        Err(other) => panic!("unexpected error {other}"),
+        Ok(_) => panic!("damaged file accepted"),
+    };
+    assert!(reason(&bytes[..10]).contains("truncated"));
+    assert!(reason(&bytes[..bytes.len() - 1]).contains("truncated"));
+    let mut longer = bytes.clone();
+    longer.push(0);
+    assert!(reason(&longer).contains("trailing"));
+    let mut flipped = bytes.clone();
+    let mid = flipped.len() / 2;
+    flipped[mid] ^= 0x40;
+    assert!(reason(&flipped).contains("checksum"));
+    let mut version = bytes.clone();
+    version[8] = 99;
+    assert!(reason(&version).contains("version 99"));
+    let mut magic = bytes.clone();
+    magic[0] = b'X';
+    assert!(reason(&magic).contains("magic"));
+    // A 2D bed is not a 3D bed.
+    assert!(matches!(
+        Bed::<Dim3>::from_bytes(&bytes, Path::new("x")),
+        Err(BedError::File { .. })
+    ));
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn the_cache_settles_a_spec_once() {
+    let dir = tempdir("cache");
+    let cache = BedCache::new(&dir);
+    let spec = BedSpec {
+        seed: 22,
+        ..BedSpec::paper_2d(50)
+    };
+    let (a, hit_a) = cache
+        .get_or_make::<Dim2>(&spec, Parallelism::Threads(2), |_| {})
+        .unwrap();
+    let (b, hit_b) = cache
+        .get_or_make::<Dim2>(&spec, Parallelism::Threads(1), |_| {})
+        .unwrap();
+    assert!(!hit_a && hit_b);
+    assert_eq!(bits(&a), bits(&b));
+    assert!(cache.path(&spec).exists());
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn every_spec_field_enters_the_cache_key() {
+    let s = BedSpec::paper_2d(100);
+    let k = cache_key(&s);
+    let variants = [
+        BedSpec {
+            seed: 2,
+            ..s.clone()
+        },
+        BedSpec {
+            grains: 101,
+            ..s.clone()
+        },
+        BedSpec {
+            width: s.width + 1.0,
+            ..s.clone()
+        },
+        BedSpec {
+            gravity: 0.2,
+            ..s.clone()
+        },
+        BedSpec {
+            density: 2.0,
+            ..s.clone()
+        },
+        BedSpec {
+            sides: bed_prep::Sides::Walls,
+            ..s.clone()
+        },
+        BedSpec {
+            sizes: SizeDistribution::Spread {
+                diameter: 1.0,
+                spread: 0.1,
+            },
+            ..s.clone()
+        },
+        BedSpec {
+            law: contact_laws::LawSpec { mu: 0.1, ..s.law },
+            ..s.clone()
+        },
+        BedSpec {
+            protocol: bed_prep::Protocol {
+                dt_fraction: 0.01,
+                ..s.protocol.clone()
+            },
+            ..s.clone()
+        },
+    ];
+    for v in &variants {
+        assert_ne!(cache_key(v), k, "{v:?}");
+    }
+    assert_eq!(cache_key(&s.clone()), k);
+}
+
+#[test]
+fn lammps_data_files_round_trip() {
+    let bed = small_bed();
+    let dir = tempdir("lammps");
+    let path = dir.join("bed.data");
+    let data = DataFile::from_particles(
+        &bed.particles,
+        [[0.0, bed.spec.width], [0.0, 40.0], [-0.5, 0.5]],
+    );
+    data.write(&path).unwrap();
+    let read = DataFile::read(&path).unwrap();
+    assert_eq!(read, data);
+    let p = read.to_particles::<Dim2>().unwrap();
+    let back = Bed {
+        particles: p,
+        ..bed.clone()
+    };
+    assert_eq!(
+        bits(&bed),
+        bits(&back),
+        "positions, velocities, radii and masses must survive exactly"
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn lammps_reader_rejects_bad_files_clearly() {
+    let parse = |t: &str| {
+        DataFile::parse(t, Path::new("in.data"))
+            .unwrap_err()
+            .to_string()
+    };
+    // A huge count must be refused before allocating.
+    assert!(parse("title\n\n99999999999 atoms\n").contains("announced"));
+    assert!(parse("title\n\n2 atoms\n1 atom types\n0 1 xlo xhi\n\nAtoms # atomic\n\n1 1 0 0 0\n2 1 0 0 0\n").contains("sphere"));
+    assert!(parse("title\n\n2 atoms\n\nAtoms # sphere\n\n1 1 1 1 0 0 0\n").contains("1 rows"));
+    assert!(parse("title\n\n1 atoms\n\nAtoms # sphere\n\n1 1 -1 1 0 0 0\n").contains("> 0"));
+    assert!(
+        parse("title\n\n1 atoms\n\nAtoms # sphere\n\n1 1 1 1 0 zero 0\n").contains("not a number")
+    );
+    assert!(
+        parse("title\n\n2 atoms\n\nAtoms # sphere\n\n1 1 1 1 0 0 0\n1 1 1 1 0 0 0\n")
+            .contains("duplicate")
+    );
+    assert!(parse("title\n\nbogus line\n").contains("line 3"));
+}
+
+#[test]
+fn bad_specs_name_the_field() {
+    let s = BedSpec::paper_2d(100);
+    let field = |spec: BedSpec| match spec.validate() {
+        Err(BedError::InvalidParameter { field, .. }) => field.to_string(),
+        Err(BedError::Law(e)) => e.field.to_string(),
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(
+        field(BedSpec {
+            dimension: 4,
+            ..s.clone()
+        }),
+        "dimension"
+    );
+    assert_eq!(
+        field(BedSpec {
+            grains: 0,
+            ..s.clone()
+        }),
+        "grains"
+    );
+    assert_eq!(
+        field(BedSpec {
+            width: -1.0,
+            ..s.clone()
+        }),
+        "width"
+    );
+    assert_eq!(
+        field(BedSpec {
+            gravity: 0.0,
+            ..s.clone()
+        }),
+        "gravity"
+    );
+    assert_eq!(
+        field(BedSpec {
+            density: f64::NAN,
+            ..s.clone()
+        }),
+        "density"
+    );
+    assert_eq!(
+        field(BedSpec {
+            law: contact_laws::LawSpec { mu: -1.0, ..s.law },
+            ..s.clone()
+        }),
+        "mu"
+    );
+    assert_eq!(
+        field(BedSpec {
+            sizes: SizeDistribution::Bidisperse {
+                diameter: 1.0,
+                ratio: 0.5,
+                small_fraction: 0.5
+            },
+            ..s.clone()
+        }),
+        "sizes.ratio"
+    );
+    assert_eq!(
+        field(BedSpec {
+            protocol: bed_prep::Protocol {
+                dt_fraction: 0.5,
+                ..s.protocol.clone()
+            },
+            ..s.clone()
+        }),
+        "protocol.dt_fraction"
+    );
+    assert_eq!(
+        field(BedSpec {
+            dimension: 3,
+            depth: 0.0,
+            ..s.clone()
+        }),
+        "depth"
+    );
+    // Unknown fields in a spec file are refused.
+    let json = serde_json::to_string(&s)
+        .unwrap()
+        .replacen("\"width\"", "\"widht\"", 1);
+    assert!(
+        serde_json::from_str::<BedSpec>(&json)
+            .unwrap_err()
+            .to_string()
+            .contains("widht")
+    );
+}

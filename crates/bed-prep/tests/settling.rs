@@ -1,0 +1,169 @@
+//! Small beds: the static criterion, the metrics, and determinism.
+//!
+//! Ranges are physical, not fitted to these runs: 2D bidisperse
+//! frictionless disks jam at φ ≈ 0.84 (random close packing), with
+//! coordination Z ≈ 4 (isostatic, 2D) for load-bearing grains; 3D
+//! frictionless spheres jam near φ ≈ 0.64 with Z ≈ 6, frictional ones
+//! (μ = 0.5) looser, φ ≈ 0.58–0.63 with Z between 4 and 6. Small beds
+//! have boundary layers, so the bands are a few percent wide.
+
+use bed_prep::{Bed, BedSpec, Sides, settle};
+use contact_laws::LawSpec;
+use dem_core::{Dim2, Dim3, Parallelism};
+
+fn check_static(bed_metrics: &bed_prep::BedMetrics, spec: &BedSpec) {
+    let p = &spec.protocol;
+    assert!(
+        bed_metrics.kinetic_per_grain < p.kinetic_threshold,
+        "KE {}",
+        bed_metrics.kinetic_per_grain
+    );
+    assert!(
+        bed_metrics.max_speed < p.speed_threshold,
+        "v {}",
+        bed_metrics.max_speed
+    );
+    assert!(
+        bed_metrics.force_residual < p.force_threshold,
+        "residual {}",
+        bed_metrics.force_residual
+    );
+}
+
+#[test]
+fn frictionless_2d_bed_is_static_dense_and_hydrostatic() {
+    let spec = BedSpec {
+        seed: 3,
+        ..BedSpec::paper_2d(300)
+    };
+    let bed: Bed<Dim2> = settle(&spec, Parallelism::Threads(2), |_| {}).unwrap();
+    let m = &bed.metrics;
+    eprintln!("{m:#?}");
+    check_static(m, &spec);
+    assert!(
+        (0.80..0.88).contains(&m.packing_fraction),
+        "φ = {}",
+        m.packing_fraction
+    );
+    assert!(
+        (3.5..4.6).contains(&m.coordination),
+        "Z = {}",
+        m.coordination
+    );
+    assert!(m.max_overlap < 0.02, "max overlap {}", m.max_overlap);
+    assert!(m.roughness < 1.0, "roughness {}", m.roughness);
+    // Periodic sides: nothing but contacts holds the grains up, so the
+    // pressure through each plane equals the weight above it, up to the
+    // force-balance residual (< 1e-3).
+    assert!(!m.stress_profile.is_empty());
+    for s in &m.stress_profile {
+        assert!(
+            (s.contact_pressure / s.weight_pressure - 1.0).abs() < 2e-3,
+            "{s:?}"
+        );
+    }
+    // And the weight pressure is the hydrostatic ρ_b g depth with the bulk
+    // packing fraction: within the boundary layers' effect (10 %).
+    let deep = m.stress_profile[0];
+    let hydro = m.packing_fraction * spec.density * spec.gravity * deep.depth;
+    assert!(
+        (deep.weight_pressure / hydro - 1.0).abs() < 0.1,
+        "{} vs {hydro}",
+        deep.weight_pressure
+    );
+}
+
+#[test]
+fn frictional_2d_bed_with_walls_shows_janssen_screening() {
+    // μ = 0.5 grains between side walls of the same law: the walls carry
+    // part of the weight by friction, so the contact pressure at depth falls
+    // below the weight above (Janssen), and friction packs looser.
+    let base = BedSpec::paper_2d(300);
+    let law = LawSpec {
+        mu: 0.5,
+        ..base.law
+    };
+    let spec = BedSpec {
+        law,
+        sides: Sides::Walls,
+        width: 14.0,
+        seed: 5,
+        ..base
+    };
+    let bed: Bed<Dim2> = settle(&spec, Parallelism::Threads(2), |_| {}).unwrap();
+    let m = &bed.metrics;
+    eprintln!("{m:#?}");
+    check_static(m, &spec);
+    assert!(
+        (0.74..0.86).contains(&m.packing_fraction),
+        "φ = {}",
+        m.packing_fraction
+    );
+    let deep = m.stress_profile[0];
+    assert!(
+        deep.contact_pressure < 0.99 * deep.weight_pressure,
+        "{deep:?}"
+    );
+    assert!(
+        deep.contact_pressure > 0.3 * deep.weight_pressure,
+        "{deep:?}"
+    );
+}
+
+#[test]
+fn frictional_3d_bed_is_static_with_a_sensible_packing() {
+    let spec = BedSpec {
+        seed: 2,
+        width: 8.0,
+        depth: 8.0,
+        ..BedSpec::paper_3d(500)
+    };
+    let bed: Bed<Dim3> = settle(&spec, Parallelism::Threads(2), |_| {}).unwrap();
+    let m = &bed.metrics;
+    eprintln!("{m:#?}");
+    check_static(m, &spec);
+    assert!(
+        (0.55..0.65).contains(&m.packing_fraction),
+        "φ = {}",
+        m.packing_fraction
+    );
+    assert!(
+        (4.0..6.5).contains(&m.coordination),
+        "Z = {}",
+        m.coordination
+    );
+}
+
+#[test]
+fn beds_are_bitwise_identical_at_one_and_two_threads() {
+    let spec = BedSpec {
+        seed: 9,
+        ..BedSpec::paper_2d(120)
+    };
+    let one: Bed<Dim2> = settle(&spec, Parallelism::Threads(1), |_| {}).unwrap();
+    let two: Bed<Dim2> = settle(&spec, Parallelism::Threads(2), |_| {}).unwrap();
+    assert_eq!(one.to_bytes().unwrap(), two.to_bytes().unwrap());
+    let other: Bed<Dim2> = settle(
+        &BedSpec { seed: 10, ..spec },
+        Parallelism::Threads(2),
+        |_| {},
+    )
+    .unwrap();
+    assert_ne!(
+        one.to_bytes().unwrap(),
+        other.to_bytes().unwrap(),
+        "the seed must matter"
+    );
+}
+
+#[test]
+fn random_placement_settles_too() {
+    let spec = BedSpec {
+        seed: 4,
+        placement: bed_prep::Placement::Random,
+        ..BedSpec::paper_2d(200)
+    };
+    let bed: Bed<Dim2> = settle(&spec, Parallelism::Threads(2), |_| {}).unwrap();
+    check_static(&bed.metrics, &spec);
+    assert_eq!(bed.particles.len(), 200);
+}
