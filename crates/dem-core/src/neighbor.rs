@@ -2,9 +2,13 @@
 //! skin, particles re-sorted by cell at every rebuild, and per-pair contact
 //! history carried across rebuilds by particle id.
 //!
-//! Each pair is stored once, under the particle with the lower stable id
-//! (the *owner*), so a pair keeps its orientation — and its history — however
-//! the particles are re-sorted. A transposed list (pairs by partner) lets the
+//! Each pair is stored once, under its *owner*: the large body of a pair of
+//! one large body (radius > 2 × the median radius, e.g. an intruder) and one
+//! grain, else the particle with the lower stable id. A pair thus keeps its
+//! orientation — and its history — however the particles are re-sorted.
+//! Cells are sized for the grains; a large body scans as many cells as its
+//! own reach needs, so an intruder ten grains wide does not make every
+//! grain's neighbourhood a hundred times larger. A transposed list (pairs by partner) lets the
 //! reaction forces be gathered per particle in a fixed order, which keeps the
 //! force sums independent of the thread count.
 
@@ -110,11 +114,13 @@ impl Grid {
         (c[2] * self.n[1] + c[1]) * self.n[0] + c[0]
     }
 
-    /// Linear indices of the (up to 3^D) cells around `c`, including `c`.
-    fn neighbours<S: Space>(&self, c: [usize; 3], out: &mut Vec<usize>) {
+    /// Linear indices of the cells within `reach` cells of `c` along each
+    /// axis (3^D cells for `reach = 1`), including `c`, without repeats.
+    fn neighbours<S: Space>(&self, c: [usize; 3], reach: i64, out: &mut Vec<usize>) {
         out.clear();
-        let range =
-            |k: usize| -> std::ops::RangeInclusive<i64> { if k < S::DIM { -1..=1 } else { 0..=0 } };
+        let range = |k: usize| -> std::ops::RangeInclusive<i64> {
+            if k < S::DIM { -reach..=reach } else { 0..=0 }
+        };
         for dz in range(2) {
             for dy in range(1) {
                 for dx in range(0) {
@@ -136,6 +142,11 @@ impl Grid {
                     }
                 }
             }
+        }
+        if reach > 1 {
+            // A wide reach can wrap onto the same periodic cell twice.
+            out.sort_unstable();
+            out.dedup();
         }
     }
 }
@@ -195,8 +206,33 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
         for x in particles.position.iter_mut() {
             domain.wrap(x);
         }
+        // Large bodies (radius > 2 × the median, e.g. an intruder) must not
+        // set the cell size: cells fit the grains, and each large body scans
+        // as many cells as its own reach needs.
         let r_max = particles.radius.iter().copied().fold(0.0, f64::max);
-        let cutoff = 2.0 * r_max + skin;
+        let large_above = 2.0 * median(&particles.radius);
+        let r_small = particles
+            .radius
+            .iter()
+            .copied()
+            .filter(|&r| r <= large_above)
+            .fold(0.0, f64::max);
+        let cutoff = 2.0 * r_small + skin;
+        for &r in &particles.radius {
+            if r > large_above {
+                for a in 0..S::DIM {
+                    if let Some((lo, hi)) = domain.periodic_bounds(a) {
+                        if hi - lo < 2.0 * (r + r_max + skin) {
+                            return Err(invalid(
+                                "periodic length",
+                                hi - lo,
+                                "> 2 × (largest body's radius + largest radius + skin)",
+                            ));
+                        }
+                    }
+                }
+            }
+        }
         let grid = Grid::new::<S>(&particles.position, domain, cutoff)?;
 
         // Counting sort by cell (stable, so ties keep their order).
@@ -239,6 +275,12 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
         let pos = &particles.position;
         let rad = &particles.radius;
         let ids = &particles.id;
+        let large: Vec<bool> = rad.iter().map(|&r| r > large_above).collect();
+        let large = &large;
+        // Cell width actually used (≥ cutoff), for the reach of large bodies.
+        let min_width = (0..S::DIM)
+            .map(|k| 1.0 / grid.inv_width[k])
+            .fold(f64::INFINITY, f64::min);
         let chunks = n.div_ceil(CHUNK);
         let built: Vec<(Vec<u32>, Vec<u32>)> = pool.install(|| {
             (0..chunks)
@@ -253,10 +295,22 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
                         let xi = pos[i];
                         let c = grid.coords::<S>(&xi);
                         debug_assert_eq!(grid.linear(c) as u32, sorted_cell[i]);
-                        grid.neighbours::<S>(c, &mut around);
+                        let reach = if large[i] {
+                            ((rad[i] + r_max + skin) / min_width).ceil() as i64
+                        } else {
+                            1
+                        };
+                        grid.neighbours::<S>(c, reach, &mut around);
                         for &nc in &around {
                             for j in start[nc] as usize..start[nc + 1] as usize {
-                                if ids[j] <= ids[i] {
+                                // Owner: the large body of a mixed pair,
+                                // else the lower id.
+                                let owns = if large[i] != large[j] {
+                                    large[i]
+                                } else {
+                                    ids[i] < ids[j]
+                                };
+                                if !owns {
                                     continue;
                                 }
                                 let reach = rad[i] + rad[j] + skin;
@@ -366,6 +420,16 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
     }
 }
 
+/// Median of `v` (0 for an empty slice).
+fn median(v: &[f64]) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    let mut w = v.to_vec();
+    let mid = w.len() / 2;
+    *w.select_nth_unstable_by(mid, f64::total_cmp).1
+}
+
 struct OldLists<H> {
     ids: Vec<u32>,
     local_of_id: Vec<u32>,
@@ -434,7 +498,10 @@ mod tests {
                 assert!(list.offsets[i + 1] >= list.offsets[i]);
                 for k in list.offsets[i] as usize..list.offsets[i + 1] as usize {
                     let j = list.partners[k] as usize;
-                    assert!(p.id[i] < p.id[j], "owner must be the lower id");
+                    assert!(
+                        p.id[i] < p.id[j],
+                        "owner must be the lower id (equal radii here)"
+                    );
                     let h = list.history[k];
                     if h == (0, 0) {
                         fresh += 1;
