@@ -267,9 +267,11 @@ fn a_large_intruder_is_tracked_through_rebuilds() {
     sim.run(2500, |_| ControlFlow::Continue(())).unwrap();
     assert!(sim.stats().rebuilds > 5);
     compare(&sim);
+    // It hit the grains: its vertical velocity is no longer the initial −3.
     let big = sim.particles().index_of(280).unwrap();
+    let vy = sim.particles().velocities()[big].y;
     assert!(
-        sim.contacts().iter().any(|c| c.i == big),
-        "the intruder should have reached the grains"
+        (vy + 3.0).abs() > 0.1,
+        "the intruder never reached the grains (v_y = {vy})"
     );
 }
