@@ -221,14 +221,14 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
         for &r in &particles.radius {
             if r > large_above {
                 for a in 0..S::DIM {
-                    if let Some((lo, hi)) = domain.periodic_bounds(a) {
-                        if hi - lo < 2.0 * (r + r_max + skin) {
-                            return Err(invalid(
-                                "periodic length",
-                                hi - lo,
-                                "> 2 × (largest body's radius + largest radius + skin)",
-                            ));
-                        }
+                    if let Some((lo, hi)) = domain.periodic_bounds(a)
+                        && hi - lo < 2.0 * (r + r_max + skin)
+                    {
+                        return Err(invalid(
+                            "periodic length",
+                            hi - lo,
+                            "> 2 × (largest body's radius + largest radius + skin)",
+                        ));
                     }
                 }
             }

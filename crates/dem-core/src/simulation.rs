@@ -537,6 +537,33 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
         out
     }
 
+    /// Number of bodies (particles and walls) touching particle `index`.
+    pub fn contacts_of(&self, index: usize) -> usize {
+        let p = &self.particles;
+        let l = &self.list;
+        let touching = |i: usize, j: usize| {
+            let d = self.domain.separation(&p.position[i], &p.position[j]);
+            let s = p.radius[i] + p.radius[j];
+            S::norm_squared(&d) < s * s
+        };
+        let mut c = 0;
+        for k in l.offsets[index] as usize..l.offsets[index + 1] as usize {
+            c += touching(index, l.partners[k] as usize) as usize;
+        }
+        for &k in
+            &l.reverse[l.reverse_offsets[index] as usize..l.reverse_offsets[index + 1] as usize]
+        {
+            // The owner of pair k: the particle whose row holds it.
+            let owner = l.offsets.partition_point(|&o| o as usize <= k as usize) - 1;
+            c += touching(index, owner) as usize;
+        }
+        for k in l.wall_offsets[index] as usize..l.wall_offsets[index + 1] as usize {
+            let wall = &self.domain.walls[l.wall_ids[k] as usize];
+            c += (wall.distance(&p.position[index]) < p.radius[index]) as usize;
+        }
+        c
+    }
+
     /// Takes the particles back out.
     pub fn into_particles(self) -> Particles<S> {
         self.particles

@@ -1,0 +1,19 @@
+//! Intruder impacts into settled granular beds (Krizou & Clark's
+//! experiment in silico): an [`ImpactSpec`] puts an intruder of diameter `D`
+//! and density `σ_i`/`ρ_i` just above the surface of a [`bed_prep::Bed`] with
+//! downward speed `v0`; [`run_impact`] records the grain force on it every
+//! step, ends the run by a stated [`StopRule`], and extracts the peak force
+//! `F_max` and its time `t_max` after first contact by a stated rule
+//! ([`extract`]). [`models`] holds the added-mass, shock-theory and
+//! Poncelet predictions the paper compares against.
+
+pub mod error;
+pub mod extract;
+pub mod models;
+pub mod run;
+pub mod scene;
+
+pub use error::ImpactError;
+pub use extract::{Extraction, Sample, extract};
+pub use run::{ImpactRecord, StopReason, run_impact};
+pub use scene::{ImpactSpec, IntruderSpec, StopRule};

@@ -1,0 +1,253 @@
+//! Running one impact.
+//!
+//! Stop rule (see [`crate::StopRule`]), applied to the force averaged over
+//! the trailing smoothing window (two grain–grain contact times, as in the
+//! extraction), so single-contact spikes neither end a run nor hold it
+//! open: after first contact the run ends at the first of
+//! - *relaxed*: the averaged force has stayed below `relax_fraction` × its
+//!   running maximum for `hold_factor` × (time from contact to that
+//!   maximum);
+//! - *stopped*: the intruder no longer moves down (`v ≥ 0`);
+//! - *cap*: `cap_factor · min(D/v0, sqrt(D/g))` has passed since contact
+//!   (also counted from launch if contact never happens).
+
+use std::ops::ControlFlow;
+
+use bed_prep::{Bed, contact_time};
+use contact_laws::{ContactLaw, LawVisitor};
+use dem_core::{Config, Parallelism, Simulation, Space};
+use serde::{Deserialize, Serialize};
+
+use crate::error::ImpactError;
+use crate::extract::{Extraction, Sample, extract};
+use crate::scene::ImpactSpec;
+
+/// Why a run ended.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopReason {
+    /// The force relaxed well below its peak for long enough.
+    Relaxed,
+    /// The intruder stopped sinking.
+    Stopped,
+    /// The time cap was reached.
+    Cap,
+}
+
+/// The result of one impact.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ImpactRecord {
+    /// The scene.
+    pub spec: ImpactSpec,
+    /// Time step used.
+    pub dt: f64,
+    /// `v_b`.
+    pub vb: f64,
+    /// Intruder mass `M`.
+    pub mass: f64,
+    /// `M g`.
+    pub weight: f64,
+    /// Grain–grain contact time at `v0` (sets `dt` and the smoothing window).
+    pub contact_time: f64,
+    /// Why the run ended.
+    pub stop: StopReason,
+    /// Every step.
+    pub samples: Vec<Sample>,
+    /// The extracted peak (`None` if the intruder never touched a grain).
+    pub peak: Option<Extraction>,
+}
+
+impl ImpactRecord {
+    /// Momentum check: `M (v_end − v_0) − ∫ (F − M g) dt` (trapezoid rule,
+    /// which is what velocity Verlet integrates), relative to `M v0`.
+    pub fn momentum_residual(&self) -> f64 {
+        let s = &self.samples;
+        let v0 = -self.spec.intruder.speed;
+        let mut impulse = 0.0;
+        // At launch the intruder touches nothing: F(0) = 0.
+        let mut prev = (0.0, 0.0);
+        for x in s {
+            impulse += 0.5 * (prev.1 + x.force - 2.0 * self.weight) * (x.time - prev.0);
+            prev = (x.time, x.force);
+        }
+        let dv = s.last().map_or(0.0, |x| x.velocity) - v0;
+        (self.mass * dv - impulse) / (self.mass * self.spec.intruder.speed)
+    }
+}
+
+/// Places the intruder of `spec` above `bed`, runs the impact and extracts
+/// the peak. Deterministic whatever `parallelism`.
+pub fn run_impact<S: Space>(
+    spec: &ImpactSpec,
+    bed: &Bed<S>,
+    parallelism: Parallelism,
+) -> Result<ImpactRecord, ImpactError> {
+    spec.validate()?;
+    spec.bed.law.visit::<S, _>(Runner {
+        spec,
+        bed,
+        parallelism,
+    })?
+}
+
+struct Runner<'a, S: Space> {
+    spec: &'a ImpactSpec,
+    bed: &'a Bed<S>,
+    parallelism: Parallelism,
+}
+
+impl<S: Space> LawVisitor<S> for Runner<'_, S> {
+    type Output = Result<ImpactRecord, ImpactError>;
+    fn visit<L: ContactLaw<S> + Copy + core::fmt::Debug + 'static>(self, law: L) -> Self::Output {
+        impact::<S, L>(self.spec, self.bed, law, self.parallelism)
+    }
+}
+
+fn impact<S: Space, L: ContactLaw<S>>(
+    spec: &ImpactSpec,
+    bed: &Bed<S>,
+    law: L,
+    parallelism: Parallelism,
+) -> Result<ImpactRecord, ImpactError> {
+    let up = S::DIM - 1;
+    let mut particles = bed.particles.clone();
+    let n = particles.len();
+    let radii = particles.radii();
+    let d_mean = 2.0 * radii.iter().sum::<f64>() / n as f64;
+    let d_min = 2.0 * radii.iter().copied().fold(f64::INFINITY, f64::min);
+    let m_min = particles
+        .masses()
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    let big_r = 0.5 * spec.intruder.diameter;
+    let h = spec.bed.horizontal();
+    let centre = S::from_fn(|k| {
+        if k < up {
+            spec.intruder.lateral[k] * h[k]
+        } else {
+            0.0
+        }
+    });
+    // Highest point the intruder can sit at without touching: for every grain
+    // within reach horizontally, the centre must clear it by R + r.
+    let mut z = big_r;
+    for i in 0..n {
+        let mut sep = bed.domain.separation(&particles.positions()[i], &centre);
+        S::set_component(&mut sep, up, 0.0);
+        let rho2 = S::norm_squared(&sep);
+        let reach = big_r + particles.radii()[i];
+        if rho2 < reach * reach {
+            let zi = S::component(&particles.positions()[i], up);
+            z = z.max(zi + (reach * reach - rho2).sqrt());
+        }
+    }
+    z += spec.intruder.gap * d_mean;
+    let mass = spec.intruder_mass();
+    let v0 = spec.intruder.speed;
+    let x0 = S::from_fn(|k| if k == up { z } else { S::component(&centre, k) });
+    let id = particles.push(
+        x0,
+        S::from_fn(|k| if k == up { -v0 } else { 0.0 }),
+        big_r,
+        mass,
+    )?;
+
+    let g = spec.bed.gravity;
+    let t_c = contact_time::<S>(&spec.bed.law, d_min, m_min, v0);
+    let dt = spec.dt_fraction * t_c;
+    let cfg = Config::<S>::new(dt)
+        .with_gravity(S::from_fn(|k| if k == up { -g } else { 0.0 }))
+        .with_skin(0.1 * d_min)
+        .with_parallelism(parallelism);
+    let mut sim = Simulation::new(particles, law, bed.domain.clone(), cfg)?;
+    let d = spec.intruder.diameter;
+    let cap = spec.stop.cap_factor * (d / v0).min((d / g).sqrt());
+    let expected_contact = (spec.intruder.gap * d_mean + d_mean) / v0;
+    let rule = spec.stop.clone();
+    let mut samples = Vec::new();
+    let mut t0: Option<f64> = None;
+    let (mut f_run, mut t_run) = (0.0f64, 0.0f64);
+    let mut below_since: Option<f64> = None;
+    let mut reason = StopReason::Cap;
+    let sample = |s: &Simulation<S, L>| {
+        let p = s.particles();
+        let i = p.index_of(id).expect("intruder present");
+        let f = p.forces()[i];
+        let lateral = [
+            S::component(&f, 0),
+            if S::DIM == 3 {
+                S::component(&f, 1)
+            } else {
+                0.0
+            },
+        ];
+        Sample {
+            time: s.time(),
+            force: S::component(&f, up),
+            lateral_force: lateral,
+            height: S::component(&p.positions()[i], up),
+            velocity: S::component(&p.velocities()[i], up),
+            acceleration: S::component(&f, up) / mass - g,
+            contacts: s.contacts_of(i) as u32,
+        }
+    };
+    let max_steps = ((cap + expected_contact + cap) / dt).ceil() as u64 + 10;
+    let window = ((2.0 * t_c / dt).round() as usize).max(1);
+    let mut trailing = 0.0;
+    let run = sim.run(max_steps, |s| {
+        let x = sample(s);
+        samples.push(x);
+        trailing += x.force;
+        if samples.len() > window {
+            trailing -= samples[samples.len() - 1 - window].force;
+        }
+        let smoothed = trailing / samples.len().min(window) as f64;
+        let t = x.time;
+        if t0.is_none() && x.force > 0.0 {
+            t0 = Some(t);
+        }
+        let Some(start) = t0 else {
+            return if t > cap + 10.0 * expected_contact {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            };
+        };
+        if smoothed > f_run {
+            f_run = smoothed;
+            t_run = t;
+            below_since = None;
+        } else if smoothed < rule.relax_fraction * f_run {
+            let since = *below_since.get_or_insert(t);
+            if t - since >= rule.hold_factor * (t_run - start).max(dt) {
+                reason = StopReason::Relaxed;
+                return ControlFlow::Break(());
+            }
+        } else {
+            below_since = None;
+        }
+        if x.velocity >= 0.0 {
+            reason = StopReason::Stopped;
+            return ControlFlow::Break(());
+        }
+        if t - start > cap {
+            reason = StopReason::Cap;
+            return ControlFlow::Break(());
+        }
+        ControlFlow::Continue(())
+    });
+    run?;
+    let peak = extract(&samples, dt, 2.0 * t_c);
+    Ok(ImpactRecord {
+        spec: spec.clone(),
+        dt,
+        vb: spec.vb(),
+        mass,
+        weight: mass * g,
+        contact_time: t_c,
+        stop: reason,
+        samples,
+        peak,
+    })
+}

@@ -1,0 +1,185 @@
+//! [`ImpactSpec`]: an impact scene as plain data.
+
+use bed_prep::BedSpec;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{ImpactError, invalid};
+
+/// The intruder.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IntruderSpec {
+    /// Diameter `D` (≥ the largest grain diameter).
+    pub diameter: f64,
+    /// Mass per area σ_i (2D) or per volume ρ_i (3D) (> 0):
+    /// `M = σ_i π D²/4` or `ρ_i π D³/6`.
+    pub density: f64,
+    /// Impact speed `v0` (> 0), downward.
+    pub speed: f64,
+    /// Lateral position as fractions of the bed's width (and depth in 3D),
+    /// each in [0, 1]; default the centre.
+    #[serde(default = "centre")]
+    pub lateral: Vec<f64>,
+    /// Gap between the intruder and the highest grain under it at launch, in
+    /// mean grain diameters (≥ 0, default 0.01: ≪ d, so the intruder
+    /// arrives at `v0` up to `2 g gap`).
+    #[serde(default = "default_gap")]
+    pub gap: f64,
+}
+
+fn centre() -> Vec<f64> {
+    vec![0.5, 0.5]
+}
+
+fn default_gap() -> f64 {
+    0.01
+}
+
+/// When a run ends (see the crate docs for the rule).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct StopRule {
+    /// The force counts as relaxed below this fraction of its running
+    /// maximum, in (0, 1).
+    pub relax_fraction: f64,
+    /// … and must stay relaxed for this multiple of the time to the running
+    /// maximum (> 0).
+    pub hold_factor: f64,
+    /// Hard cap on the time after first contact, in units of
+    /// `min(D/v0, sqrt(D/g))` (> 0).
+    pub cap_factor: f64,
+}
+
+impl Default for StopRule {
+    fn default() -> Self {
+        Self {
+            relax_fraction: 0.5,
+            hold_factor: 2.0,
+            cap_factor: 10.0,
+        }
+    }
+}
+
+/// An impact: a bed, an intruder, and numerics.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImpactSpec {
+    /// The bed (made or read from the cache).
+    pub bed: BedSpec,
+    /// The intruder. It interacts with the grains through the bed's law
+    /// (same modulus, exponent, γ_n and friction; with γ_n fixed per unit
+    /// effective mass, the heavier grain–intruder pairs are more damped than
+    /// grain–grain pairs).
+    pub intruder: IntruderSpec,
+    /// Time step as a fraction of the grain–grain contact time at `v0`
+    /// (the accuracy knob), in (0, 0.2].
+    #[serde(default = "default_dt_fraction")]
+    pub dt_fraction: f64,
+    /// Stop rule.
+    #[serde(default)]
+    pub stop: StopRule,
+}
+
+fn default_dt_fraction() -> f64 {
+    1.0 / 50.0
+}
+
+fn positive(field: &'static str, v: f64) -> Result<(), ImpactError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(field, v, "finite and > 0"))
+    }
+}
+
+impl ImpactSpec {
+    /// The paper's Fig. 3a scene: 2D, D = 7, d = 1, σ_g = 1, K = 785,
+    /// σ_i = 4, g = 0.1, μ = 0, α = 1, on a bed of `grains` disks, at
+    /// `v0/v_b = speed_ratio`.
+    pub fn paper_fig3a(grains: usize, speed_ratio: f64) -> Self {
+        let bed = BedSpec::paper_2d(grains);
+        let vb = (bed.law.modulus / bed.density).sqrt();
+        Self {
+            bed,
+            intruder: IntruderSpec {
+                diameter: 7.0,
+                density: 4.0,
+                speed: speed_ratio * vb,
+                lateral: centre(),
+                gap: 0.01,
+            },
+            dt_fraction: default_dt_fraction(),
+            stop: StopRule::default(),
+        }
+    }
+
+    /// `v_b = sqrt(K/σ_g)` (2D) or `sqrt(E*/ρ_g)` (3D).
+    pub fn vb(&self) -> f64 {
+        (self.bed.law.modulus / self.bed.density).sqrt()
+    }
+
+    /// Intruder mass.
+    pub fn intruder_mass(&self) -> f64 {
+        let d = self.intruder.diameter;
+        if self.bed.dimension == 2 {
+            self.intruder.density * std::f64::consts::PI * d * d / 4.0
+        } else {
+            self.intruder.density * std::f64::consts::PI * d * d * d / 6.0
+        }
+    }
+
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), ImpactError> {
+        self.bed.validate()?;
+        let i = &self.intruder;
+        positive("intruder.diameter", i.diameter)?;
+        positive("intruder.density", i.density)?;
+        positive("intruder.speed", i.speed)?;
+        let d_max = match &self.bed.sizes {
+            bed_prep::SizeDistribution::Bidisperse {
+                diameter, ratio, ..
+            } => diameter * ratio,
+            bed_prep::SizeDistribution::Spread { diameter, spread } => diameter * (1.0 + spread),
+            bed_prep::SizeDistribution::List { diameters } => {
+                diameters.iter().copied().fold(0.0, f64::max)
+            }
+        };
+        if i.diameter < d_max {
+            return Err(invalid(
+                "intruder.diameter",
+                i.diameter,
+                ">= the largest grain diameter",
+            ));
+        }
+        let need = self.bed.dimension as usize - 1;
+        if i.lateral.len() < need
+            || i.lateral
+                .iter()
+                .take(need)
+                .any(|x| !(0.0..=1.0).contains(x))
+        {
+            return Err(invalid(
+                "intruder.lateral",
+                format!("{:?}", i.lateral),
+                "one fraction in [0, 1] per horizontal axis",
+            ));
+        }
+        if !(i.gap.is_finite() && i.gap >= 0.0) {
+            return Err(invalid("intruder.gap", i.gap, "finite and >= 0"));
+        }
+        if !(self.dt_fraction.is_finite() && self.dt_fraction > 0.0 && self.dt_fraction <= 0.2) {
+            return Err(invalid("dt_fraction", self.dt_fraction, "in (0, 0.2]"));
+        }
+        let s = &self.stop;
+        if !(s.relax_fraction > 0.0 && s.relax_fraction < 1.0) {
+            return Err(invalid(
+                "stop.relax_fraction",
+                s.relax_fraction,
+                "in (0, 1)",
+            ));
+        }
+        positive("stop.hold_factor", s.hold_factor)?;
+        positive("stop.cap_factor", s.cap_factor)?;
+        Ok(())
+    }
+}
