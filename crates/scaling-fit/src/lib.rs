@@ -189,12 +189,11 @@ fn median(v: &mut [f64]) -> f64 {
     }
 }
 
+/// `(a, b, unscaled covariance, weights)` of a fit on log data.
+type LogFit = (f64, f64, [[f64; 2]; 2], Vec<f64>);
+
 /// One fit (with robust reweighting if asked) on log data.
-fn fit_logs(
-    lx: &[f64],
-    ly: &[f64],
-    robust: bool,
-) -> Result<(f64, f64, [[f64; 2]; 2], Vec<f64>), FitError> {
+fn fit_logs(lx: &[f64], ly: &[f64], robust: bool) -> Result<LogFit, FitError> {
     let n = lx.len();
     let mut w = vec![1.0; n];
     let (mut a, mut b, mut cov) = wls(lx, ly, &w)?;
