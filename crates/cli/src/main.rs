@@ -1,0 +1,235 @@
+//! `granimpact`: beds, impacts, sweeps and fits from the command line.
+//! A thin layer over `bed-prep`, `intruder` and `scaling-fit`.
+
+mod output;
+mod sweep;
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use bed_prep::{Bed, BedCache, BedSpec};
+use clap::{Parser, Subcommand};
+use dem_core::{Dim2, Dim3, Parallelism, Space};
+use intruder::{ImpactRecord, ImpactSpec, run_impact};
+
+/// Fast DEM for high-speed intruder impact into granular beds.
+#[derive(Parser)]
+#[command(name = "granimpact", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+    /// Threads per run (default: all cores). Results do not depend on it.
+    #[arg(long, global = true)]
+    threads: Option<usize>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Make (or read from the cache) the bed of a scene and print its metrics.
+    Bed {
+        /// Scene file (TOML); default: the embedded default scene.
+        #[arg(long)]
+        scene: Option<PathBuf>,
+        /// Also write the bed as a LAMMPS data file here.
+        #[arg(long)]
+        lammps: Option<PathBuf>,
+    },
+    /// Run one impact and print F_max and t_max.
+    Impact {
+        /// Scene file (TOML); default: the paper's Fig. 3a scene at v0/v_b = 0.1.
+        #[arg(long)]
+        scene: Option<PathBuf>,
+        /// Override the impact speed as v0/v_b.
+        #[arg(long)]
+        speed_ratio: Option<f64>,
+        /// Output folder for the time series (CSV) and summary (JSON).
+        #[arg(long, default_value = "granimpact-out")]
+        out: PathBuf,
+    },
+    /// Run a sweep described by a TOML file (resumable).
+    Sweep {
+        /// Sweep file (TOML).
+        spec: PathBuf,
+        /// Output folder (runs are kept there and skipped on restart).
+        #[arg(long, default_value = "granimpact-sweep")]
+        out: PathBuf,
+        /// Run only shard k of n (k in 1..=n), e.g. `--shard 2/8` for a batch array.
+        #[arg(long)]
+        shard: Option<String>,
+        /// Runs at a time (threads are shared among them).
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
+    },
+    /// Fit the scaling laws to a results table written by `sweep`.
+    Fit {
+        /// Results table (CSV).
+        table: PathBuf,
+        /// Also write the fit as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+    },
+    /// Scene files.
+    Scene {
+        /// Print the full default scene as TOML.
+        #[arg(long)]
+        print_default: bool,
+    },
+}
+
+/// The embedded default scene: the paper's Fig. 3a (2D, D = 7, d = 1,
+/// σ_g = 1, K = 785, σ_i = 4, g = 0.1, μ = 0, α = 1) at v0/v_b = 0.1 on a
+/// 10,000-disk bed.
+pub fn default_scene() -> ImpactSpec {
+    ImpactSpec::paper_fig3a(10_000, 0.1)
+}
+
+fn read_scene(path: Option<&Path>) -> Result<ImpactSpec, String> {
+    let Some(path) = path else {
+        return Ok(default_scene());
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let spec: ImpactSpec = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    spec.validate()
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(spec)
+}
+
+fn parallelism(threads: Option<usize>) -> Result<Parallelism, String> {
+    match threads {
+        None => Ok(Parallelism::default()),
+        Some(0) => Err("invalid `--threads` = 0: must be >= 1".into()),
+        Some(n) => Ok(Parallelism::Threads(n)),
+    }
+}
+
+fn progress_line(p: &bed_prep::Progress) {
+    if p.step.is_multiple_of(20_000) {
+        eprintln!(
+            "  settling: {:?} step {} kinetic {:.2e} m g d, max speed {:.2e} sqrt(g d), residual {:.2e}",
+            p.phase, p.step, p.kinetic, p.max_speed, p.residual
+        );
+    }
+}
+
+fn bed_for<S: Space>(spec: &BedSpec, par: Parallelism) -> Result<Bed<S>, String> {
+    let cache = BedCache::default_location();
+    let path = cache.path(spec);
+    if !path.exists() {
+        eprintln!(
+            "making the bed ({} grains; cached at {} for next time)…",
+            spec.grains,
+            path.display()
+        );
+    }
+    let start = Instant::now();
+    let (bed, cached) = cache
+        .get_or_make::<S>(spec, par, progress_line)
+        .map_err(|e| e.to_string())?;
+    if !cached {
+        eprintln!("bed made in {:.1} s", start.elapsed().as_secs_f64());
+    }
+    Ok(bed)
+}
+
+fn run_one(spec: &ImpactSpec, par: Parallelism) -> Result<ImpactRecord, String> {
+    if spec.bed.dimension == 2 {
+        let bed = bed_for::<Dim2>(&spec.bed, par)?;
+        run_impact(spec, &bed, par).map_err(|e| e.to_string())
+    } else {
+        let bed = bed_for::<Dim3>(&spec.bed, par)?;
+        run_impact(spec, &bed, par).map_err(|e| e.to_string())
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(msg) => {
+            eprintln!("granimpact: {msg}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    let par = parallelism(cli.threads)?;
+    match cli.command {
+        Command::Scene { print_default } => {
+            if !print_default {
+                return Err("nothing to do: use `granimpact scene --print-default`".into());
+            }
+            print!(
+                "{}",
+                toml::to_string(&default_scene()).map_err(|e| e.to_string())?
+            );
+            Ok(())
+        }
+        Command::Bed { scene, lammps } => {
+            let spec = read_scene(scene.as_deref())?;
+            let report = |m: &bed_prep::BedMetrics, n: usize| {
+                println!(
+                    "{n} grains; packing fraction {:.4}; coordination {:.3}; rattlers {:.3}",
+                    m.packing_fraction, m.coordination, m.rattler_fraction
+                );
+                println!(
+                    "surface {:.3} ± {:.3}; residual kinetic energy {:.2e} m g d; max speed {:.2e} sqrt(g d); force residual {:.2e}; max overlap {:.2e} d; prestress {:.3e}",
+                    m.surface_height,
+                    m.roughness,
+                    m.kinetic_per_grain,
+                    m.max_speed,
+                    m.force_residual,
+                    m.max_overlap,
+                    m.prestress
+                );
+            };
+            if spec.bed.dimension == 2 {
+                let bed = bed_for::<Dim2>(&spec.bed, par)?;
+                report(&bed.metrics, bed.particles.len());
+                if let Some(path) = lammps {
+                    output::write_lammps(&bed, &path)?;
+                }
+            } else {
+                let bed = bed_for::<Dim3>(&spec.bed, par)?;
+                report(&bed.metrics, bed.particles.len());
+                if let Some(path) = lammps {
+                    output::write_lammps(&bed, &path)?;
+                }
+            }
+            println!(
+                "cached at {}",
+                BedCache::default_location().path(&spec.bed).display()
+            );
+            Ok(())
+        }
+        Command::Impact {
+            scene,
+            speed_ratio,
+            out,
+        } => {
+            let mut spec = read_scene(scene.as_deref())?;
+            if let Some(r) = speed_ratio {
+                if !(r.is_finite() && r > 0.0) {
+                    return Err(format!(
+                        "invalid `--speed-ratio` = {r}: must be finite and > 0"
+                    ));
+                }
+                spec.intruder.speed = r * spec.vb();
+            }
+            let start = Instant::now();
+            let rec = run_one(&spec, par)?;
+            let secs = start.elapsed().as_secs_f64();
+            output::print_summary(&rec, secs);
+            output::write_impact(&rec, &out)?;
+            Ok(())
+        }
+        Command::Sweep {
+            spec,
+            out,
+            shard,
+            jobs,
+        } => sweep::run(&spec, &out, shard.as_deref(), jobs, par),
+        Command::Fit { table, json } => sweep::fit(&table, json.as_deref()),
+    }
+}

@@ -1,0 +1,373 @@
+//! Sweeps: a base scene and lists of parameters, run resumably.
+//!
+//! A sweep file:
+//!
+//! ```toml
+//! # Optional: a full scene (as printed by `granimpact scene --print-default`);
+//! # default: the embedded default scene.
+//! # [base] …
+//! [speed_ratio]           # v0/v_b, log-spaced
+//! from = 1e-3
+//! to = 1.0
+//! count = 8
+//! # Optional lists (each combination is run):
+//! positions = [0.5]       # lateral positions (fractions of the width)
+//! mu = [0.0]
+//! alpha = [1.0]
+//! intruder_density = [4.0]
+//! gravity = [0.1]
+//! ```
+//!
+//! Each finished run is written atomically to `<out>/runs/<scene hash>.json`
+//! and skipped when the sweep is started again (a file from another code
+//! version or with another scene is never reused). The table
+//! `<out>/results.csv` is rebuilt from the run files at the end.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use bed_prep::file::write_atomic;
+use dem_core::Parallelism;
+use intruder::ImpactSpec;
+use serde::Deserialize;
+
+use crate::output::{CODE_VERSION, Summary, scene_hash, summary};
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Range {
+    from: f64,
+    to: f64,
+    count: usize,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SweepFile {
+    base: Option<ImpactSpec>,
+    speed_ratio: Range,
+    #[serde(default)]
+    positions: Vec<f64>,
+    #[serde(default)]
+    mu: Vec<f64>,
+    #[serde(default)]
+    alpha: Vec<f64>,
+    #[serde(default)]
+    intruder_density: Vec<f64>,
+    #[serde(default)]
+    gravity: Vec<f64>,
+}
+
+fn or_one(v: &[f64], default: f64) -> Vec<f64> {
+    if v.is_empty() {
+        vec![default]
+    } else {
+        v.to_vec()
+    }
+}
+
+/// The scenes of a sweep file, in a fixed order.
+fn scenes(file: &SweepFile) -> Result<Vec<ImpactSpec>, String> {
+    let base = file.base.clone().unwrap_or_else(crate::default_scene);
+    base.validate().map_err(|e| format!("base: {e}"))?;
+    let r = &file.speed_ratio;
+    if !(r.from > 0.0 && r.to > 0.0 && r.from.is_finite() && r.to.is_finite()) {
+        return Err("invalid `speed_ratio.from`/`to`: must be finite and > 0".into());
+    }
+    if r.count == 0 || r.count > 10_000 {
+        return Err(format!(
+            "invalid `speed_ratio.count` = {}: must be in 1..=10000",
+            r.count
+        ));
+    }
+    let ratios: Vec<f64> = (0..r.count)
+        .map(|k| {
+            if r.count == 1 {
+                r.from
+            } else {
+                r.from * (r.to / r.from).powf(k as f64 / (r.count - 1) as f64)
+            }
+        })
+        .collect();
+    let mut out = Vec::new();
+    for &g in &or_one(&file.gravity, base.bed.gravity) {
+        for &mu in &or_one(&file.mu, base.bed.law.mu) {
+            for &alpha in &or_one(&file.alpha, base.bed.law.alpha) {
+                for &rho in &or_one(&file.intruder_density, base.intruder.density) {
+                    for &pos in &or_one(&file.positions, base.intruder.lateral[0]) {
+                        for &ratio in &ratios {
+                            let mut s = base.clone();
+                            s.bed.gravity = g;
+                            s.bed.law.mu = mu;
+                            s.bed.law.alpha = alpha;
+                            s.intruder.density = rho;
+                            s.intruder.lateral[0] = pos;
+                            s.intruder.speed = ratio * s.vb();
+                            s.validate().map_err(|e| {
+                                format!(
+                                    "sweep point (v0/v_b = {ratio}, μ = {mu}, α = {alpha}): {e}"
+                                )
+                            })?;
+                            out.push(s);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn parse_shard(shard: Option<&str>) -> Result<(usize, usize), String> {
+    let Some(s) = shard else { return Ok((1, 1)) };
+    let bad = || format!("invalid `--shard` = {s:?}: must be k/n with 1 <= k <= n");
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    let (k, n): (usize, usize) = (k.parse().map_err(|_| bad())?, n.parse().map_err(|_| bad())?);
+    if k == 0 || n == 0 || k > n {
+        return Err(bad());
+    }
+    Ok((k, n))
+}
+
+/// Runs (the shard of) a sweep.
+pub fn run(
+    spec: &Path,
+    out: &Path,
+    shard: Option<&str>,
+    jobs: usize,
+    par: Parallelism,
+) -> Result<(), String> {
+    let text = std::fs::read_to_string(spec).map_err(|e| format!("{}: {e}", spec.display()))?;
+    let file: SweepFile = toml::from_str(&text).map_err(|e| format!("{}: {e}", spec.display()))?;
+    let all = scenes(&file).map_err(|e| format!("{}: {e}", spec.display()))?;
+    let (k, n) = parse_shard(shard)?;
+    if jobs == 0 {
+        return Err("invalid `--jobs` = 0: must be >= 1".into());
+    }
+    let runs = out.join("runs");
+    let mine: Vec<&ImpactSpec> = all
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| i % n == k - 1)
+        .map(|(_, s)| s)
+        .collect();
+    let todo: Vec<&ImpactSpec> = mine
+        .iter()
+        .copied()
+        .filter(|s| load_run(&runs, s).is_none())
+        .collect();
+    eprintln!(
+        "sweep: {} runs in all, {} in this shard, {} already done",
+        all.len(),
+        mine.len(),
+        mine.len() - todo.len()
+    );
+    let threads = (par.threads() / jobs).max(1);
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let failures = Mutex::new(Vec::new());
+    let start = Instant::now();
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.min(todo.len().max(1)) {
+            scope.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::SeqCst);
+                    let Some(s) = todo.get(i) else { break };
+                    let t = Instant::now();
+                    match crate::run_one(s, Parallelism::Threads(threads)) {
+                        Ok(rec) => {
+                            let secs = t.elapsed().as_secs_f64();
+                            if let Some(sum) = summary(&rec, secs) {
+                                let json =
+                                    serde_json::to_vec_pretty(&sum).expect("summaries encode");
+                                if let Err(e) = write_atomic(
+                                    &runs.join(format!("{}.json", sum.scene_hash)),
+                                    &json,
+                                ) {
+                                    failures.lock().expect("lock").push(e.to_string());
+                                }
+                            } else {
+                                failures.lock().expect("lock").push(format!(
+                                    "v0/v_b = {}: no contact",
+                                    s.intruder.speed / s.vb()
+                                ));
+                            }
+                            let d = done.fetch_add(1, Ordering::SeqCst) + 1;
+                            let elapsed = start.elapsed().as_secs_f64();
+                            let eta = elapsed / d as f64 * (todo.len() - d) as f64;
+                            eprintln!(
+                                "[{d}/{}] v0/v_b = {:.3e} done in {secs:.1} s; ETA {eta:.0} s",
+                                todo.len(),
+                                s.intruder.speed / s.vb()
+                            );
+                        }
+                        Err(e) => failures
+                            .lock()
+                            .expect("lock")
+                            .push(format!("v0/v_b = {}: {e}", s.intruder.speed / s.vb())),
+                    }
+                }
+            });
+        }
+    });
+    // The table, from every run file of the whole sweep present here.
+    let rows: Vec<Summary> = all.iter().filter_map(|s| load_run(&runs, s)).collect();
+    write_table(&rows, &out.join("results.csv"))?;
+    eprintln!(
+        "{} of {} runs in {}",
+        rows.len(),
+        all.len(),
+        out.join("results.csv").display()
+    );
+    let failures = failures.into_inner().expect("lock");
+    if failures.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "{} run(s) failed: {}",
+            failures.len(),
+            failures.join("; ")
+        ))
+    }
+}
+
+/// A finished run of `spec`, if its file exists, parses, and matches the
+/// scene and code version.
+fn load_run(runs: &Path, spec: &ImpactSpec) -> Option<Summary> {
+    let hash = scene_hash(spec);
+    let bytes = std::fs::read(runs.join(format!("{hash}.json"))).ok()?;
+    let s: Summary = serde_json::from_slice(&bytes).ok()?;
+    (s.scene_hash == hash && s.code_version == CODE_VERSION && &s.scene == spec).then_some(s)
+}
+
+const HEADER: &str = "scene_hash,code_version,seed,dimension,speed_ratio,v0,diameter,modulus,density,intruder_density,mu,alpha,gravity,weight,force_unit,time_unit,f_max_smooth,t_max_smooth,f_max_raw,t_max_raw,smoothing,window,stop,steps,dt";
+
+fn write_table(rows: &[Summary], path: &Path) -> Result<(), String> {
+    let mut s = String::new();
+    let _ = writeln!(s, "{HEADER}");
+    for r in rows {
+        let sc = &r.scene;
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:?},{},{}",
+            r.scene_hash,
+            r.code_version,
+            r.seed,
+            sc.bed.dimension,
+            r.speed_ratio,
+            sc.intruder.speed,
+            sc.intruder.diameter,
+            sc.bed.law.modulus,
+            sc.bed.density,
+            sc.intruder.density,
+            sc.bed.law.mu,
+            sc.bed.law.alpha,
+            sc.bed.gravity,
+            r.weight,
+            r.force_unit,
+            r.time_unit,
+            r.f_max_smooth,
+            r.t_max_smooth,
+            r.f_max_raw,
+            r.t_max_raw,
+            r.smoothing,
+            r.window,
+            r.stop,
+            r.steps,
+            r.dt
+        );
+    }
+    write_atomic(path, s.as_bytes()).map_err(|e| e.to_string())
+}
+
+/// Fits `F_max/unit` and `t_max/unit` against `v0/v_b`, excluding the
+/// plateau (`F_max < 3 M g`), for the smoothed and the raw extraction.
+pub fn fit(table: &Path, json: Option<&Path>) -> Result<(), String> {
+    let text = std::fs::read_to_string(table).map_err(|e| format!("{}: {e}", table.display()))?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines
+        .next()
+        .ok_or_else(|| format!("{}: empty table", table.display()))?
+        .split(',')
+        .collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .ok_or_else(|| format!("{}: no column {name:?}", table.display()))
+    };
+    let (ci_v, ci_w, ci_fu, ci_tu) = (
+        col("speed_ratio")?,
+        col("weight")?,
+        col("force_unit")?,
+        col("time_unit")?,
+    );
+    let (ci_fs, ci_ts, ci_fr, ci_tr) = (
+        col("f_max_smooth")?,
+        col("t_max_smooth")?,
+        col("f_max_raw")?,
+        col("t_max_raw")?,
+    );
+    let mut rows = Vec::new();
+    for (k, line) in lines.enumerate() {
+        let f: Vec<&str> = line.split(',').collect();
+        let num = |i: usize| -> Result<f64, String> {
+            f.get(i).and_then(|s| s.parse().ok()).ok_or_else(|| {
+                format!(
+                    "{}: line {}: bad number in column {}",
+                    table.display(),
+                    k + 2,
+                    header[i]
+                )
+            })
+        };
+        rows.push([
+            num(ci_v)?,
+            num(ci_w)?,
+            num(ci_fu)?,
+            num(ci_tu)?,
+            num(ci_fs)?,
+            num(ci_ts)?,
+            num(ci_fr)?,
+            num(ci_tr)?,
+        ]);
+    }
+    let opts = scaling_fit::FitOptions::default();
+    let x: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+    let plateau: Vec<f64> = rows.iter().map(|r| r[1] / r[2]).collect();
+    let mut report = serde_json::Map::new();
+    for (label, fi, ti) in [("smoothed", 4, 5), ("raw", 6, 7)] {
+        let fy: Vec<f64> = rows.iter().map(|r| r[fi] / r[2]).collect();
+        let ty: Vec<f64> = rows.iter().map(|r| r[ti] / r[3]).collect();
+        let ff = scaling_fit::fit_power_law_excluding(&x, &fy, &plateau, &opts)
+            .map_err(|e| format!("F_max ({label}): {e}"))?;
+        // t_max over the same points as F_max (those off the plateau).
+        let keep: Vec<usize> = (0..x.len()).filter(|i| !ff.excluded.contains(i)).collect();
+        let tx: Vec<f64> = keep.iter().map(|&i| x[i]).collect();
+        let tyk: Vec<f64> = keep.iter().map(|&i| ty[i]).collect();
+        let tf = scaling_fit::fit_power_law(&tx, &tyk, &opts)
+            .map_err(|e| format!("t_max ({label}): {e}"))?;
+        println!(
+            "{label:>9}: F_max/unit ∝ (v0/v_b)^{:.3} ± {:.3} (95% CI {:.3}..{:.3}), t_max/unit ∝ (v0/v_b)^{:.3} ± {:.3} (95% CI {:.3}..{:.3}); {} points used, {} on the plateau excluded; paper: 4/3 and −2/3",
+            ff.exponent,
+            ff.exponent_se,
+            ff.exponent_ci95[0],
+            ff.exponent_ci95[1],
+            tf.exponent,
+            tf.exponent_se,
+            tf.exponent_ci95[0],
+            tf.exponent_ci95[1],
+            ff.used,
+            ff.excluded.len()
+        );
+        report.insert(label.into(), serde_json::json!({ "force": ff, "time": tf }));
+    }
+    if let Some(path) = json {
+        let bytes = serde_json::to_vec_pretty(&report).map_err(|e| e.to_string())?;
+        write_atomic(path, &bytes).map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
