@@ -296,3 +296,25 @@ fn bad_specs_name_the_field() {
             .contains("widht")
     );
 }
+
+#[test]
+fn specs_round_trip_through_json_exactly() {
+    // Regression: serde_json without `float_roundtrip` may parse a float one
+    // ulp off, which made cached beds fail the spec comparison at random.
+    let mut x = 0.123_456_789_f64;
+    for _ in 0..2000 {
+        x = (x * 3.987_654_321).fract() + 1e-3;
+        let spec = BedSpec {
+            width: 10.0 + 100.0 * x,
+            gravity: x,
+            law: contact_laws::LawSpec {
+                gamma_n: 19.0 + x / 3.0,
+                modulus: 785.0 * (1.0 + x),
+                ..BedSpec::paper_2d(10).law
+            },
+            ..BedSpec::paper_2d(100)
+        };
+        let back: BedSpec = serde_json::from_str(&serde_json::to_string(&spec).unwrap()).unwrap();
+        assert_eq!(back, spec);
+    }
+}

@@ -41,7 +41,7 @@ enum Command {
         #[arg(long)]
         scene: Option<PathBuf>,
         /// Override the impact speed as v0/v_b.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         speed_ratio: Option<f64>,
         /// Output folder for the time series (CSV) and summary (JSON).
         #[arg(long, default_value = "granimpact-out")]

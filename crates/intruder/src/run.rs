@@ -8,6 +8,11 @@
 //!   running maximum for `hold_factor` × (time from contact to that
 //!   maximum);
 //! - *stopped*: the intruder no longer moves down (`v ≥ 0`);
+//!
+//! where *relaxed* and *stopped* only count once the averaged force has
+//! reached the intruder's weight `M g` at least once (before that, a slow
+//! intruder has only brushed a grain: its peak, near `M g`, is still to
+//! come); or
 //! - *cap*: `cap_factor · min(D/v0, sqrt(D/g))` has passed since contact
 //!   (also counted from launch if contact never happens).
 
@@ -165,6 +170,7 @@ fn impact<S: Space, L: ContactLaw<S>>(
     let cap = spec.stop.cap_factor * (d / v0).min((d / g).sqrt());
     let expected_contact = (spec.intruder.gap * d_mean + d_mean) / v0;
     let rule = spec.stop.clone();
+    let weight = mass * g;
     let mut samples = Vec::new();
     let mut t0: Option<f64> = None;
     let (mut f_run, mut t_run) = (0.0f64, 0.0f64);
@@ -214,20 +220,25 @@ fn impact<S: Space, L: ContactLaw<S>>(
                 ControlFlow::Continue(())
             };
         };
+        // The bed must have held the intruder's weight at least once before
+        // a relaxation or a stop can end the run: a slow intruder first
+        // brushes a grain or two, and its real peak (≈ M g, the plateau)
+        // comes later, once gravity has pushed it into the bed.
+        let engaged = f_run >= weight;
         if smoothed > f_run {
             f_run = smoothed;
             t_run = t;
             below_since = None;
         } else if smoothed < rule.relax_fraction * f_run {
             let since = *below_since.get_or_insert(t);
-            if t - since >= rule.hold_factor * (t_run - start).max(dt) {
+            if engaged && t - since >= rule.hold_factor * (t_run - start).max(dt) {
                 reason = StopReason::Relaxed;
                 return ControlFlow::Break(());
             }
         } else {
             below_since = None;
         }
-        if x.velocity >= 0.0 {
+        if engaged && x.velocity >= 0.0 {
             reason = StopReason::Stopped;
             return ControlFlow::Break(());
         }

@@ -1,0 +1,214 @@
+//! The `granimpact` binary, as a user runs it.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_granimpact"))
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("granimpact-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn text(o: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+/// A small scene: 300 disks 20 d wide, D = 4.
+fn small_scene(dir: &std::path::Path) -> PathBuf {
+    let out = bin().args(["scene", "--print-default"]).output().unwrap();
+    let mut scene: toml::Table = toml::from_str(&String::from_utf8(out.stdout).unwrap()).unwrap();
+    let bed = scene["bed"].as_table_mut().unwrap();
+    bed.insert("grains".into(), 300.into());
+    bed.insert("width".into(), 20.0.into());
+    scene["intruder"]
+        .as_table_mut()
+        .unwrap()
+        .insert("diameter".into(), 4.0.into());
+    let path = dir.join("small.toml");
+    std::fs::write(&path, toml::to_string(&scene).unwrap()).unwrap();
+    path
+}
+
+#[test]
+fn the_default_scene_round_trips_through_toml() {
+    let out = bin().args(["scene", "--print-default"]).output().unwrap();
+    assert!(out.status.success());
+    let scene: intruder::ImpactSpec =
+        toml::from_str(&String::from_utf8(out.stdout).unwrap()).unwrap();
+    assert_eq!(scene, intruder::ImpactSpec::paper_fig3a(10_000, 0.1));
+}
+
+#[test]
+fn impact_runs_and_writes_its_outputs() {
+    let dir = tmp("impact");
+    let scene = small_scene(&dir);
+    let out = bin()
+        .args([
+            "impact",
+            "--scene",
+            scene.to_str().unwrap(),
+            "--out",
+            dir.join("out").to_str().unwrap(),
+            "--threads",
+            "2",
+        ])
+        .env("GRANIMPACT_CACHE", dir.join("cache"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out));
+    let t = text(&out);
+    assert!(
+        t.contains("F_max") && t.contains("K D") && t.contains("D/v_b"),
+        "{t}"
+    );
+    let csv = std::fs::read_to_string(dir.join("out/timeseries.csv")).unwrap();
+    assert!(
+        csv.starts_with("# granimpact") && csv.contains("scene_hash=") && csv.contains("seed=")
+    );
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("out/summary.json")).unwrap()).unwrap();
+    for key in [
+        "code_version",
+        "scene_hash",
+        "seed",
+        "scene",
+        "f_max_smooth",
+        "t_max_smooth",
+    ] {
+        assert!(summary.get(key).is_some(), "summary lacks {key}");
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn bad_input_gives_one_clear_line_and_a_failure_code() {
+    let out = bin()
+        .args(["impact", "--speed-ratio", "-1"])
+        .output()
+        .unwrap();
+    // (clap accepts the negative number; the range check rejects it.)
+    assert!(!out.status.success());
+    let t = text(&out);
+    assert!(t.contains("--speed-ratio") && t.contains("> 0"), "{t}");
+    assert_eq!(t.trim().lines().count(), 1, "{t}");
+
+    let dir = tmp("bad");
+    let path = dir.join("bad.toml");
+    let good = String::from_utf8(
+        bin()
+            .args(["scene", "--print-default"])
+            .output()
+            .unwrap()
+            .stdout,
+    )
+    .unwrap();
+    std::fs::write(&path, good.replace("gap = 0.01", "gapp = 0.01")).unwrap();
+    let out = bin()
+        .args(["impact", "--scene", path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(text(&out).contains("gapp"), "{}", text(&out));
+    std::fs::write(&path, good.replace("diameter = 7.0", "diameter = -7.0")).unwrap();
+    let out = bin()
+        .args(["impact", "--scene", path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(text(&out).contains("intruder.diameter"), "{}", text(&out));
+    let out = bin()
+        .args(["sweep", path.to_str().unwrap(), "--shard", "3/2"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn sweeps_resume_and_fits_read_tables() {
+    let dir = tmp("sweep");
+    let scene = small_scene(&dir);
+    let base = std::fs::read_to_string(&scene).unwrap();
+    // The scene as the sweep's [base] table.
+    let mut sweep = String::new();
+    for line in base.lines() {
+        let l = if line.starts_with('[') {
+            format!("[base.{}", &line[1..])
+        } else {
+            line.to_string()
+        };
+        sweep.push_str(&l);
+        sweep.push('\n');
+    }
+    let sweep = format!(
+        "[base]\n{}\n[speed_ratio]\nfrom = 0.05\nto = 0.2\ncount = 2\n",
+        sweep.replace("[base.", "\n[base.")
+    );
+    let spec = dir.join("sweep.toml");
+    std::fs::write(&spec, sweep).unwrap();
+    let run = || {
+        bin()
+            .args([
+                "sweep",
+                spec.to_str().unwrap(),
+                "--out",
+                dir.join("out").to_str().unwrap(),
+                "--threads",
+                "2",
+            ])
+            .env("GRANIMPACT_CACHE", dir.join("cache"))
+            .output()
+            .unwrap()
+    };
+    let first = run();
+    assert!(first.status.success(), "{}", text(&first));
+    let table = std::fs::read_to_string(dir.join("out/results.csv")).unwrap();
+    assert_eq!(table.lines().count(), 3, "{table}");
+    let second = run();
+    assert!(
+        text(&second).contains("2 already done"),
+        "{}",
+        text(&second)
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("out/results.csv")).unwrap(),
+        table
+    );
+
+    // A synthetic table with a known law: F/KD = 0.6 (v0/v_b)^{4/3}, t v_b/D = 0.9 (v0/v_b)^{-2/3}.
+    let mut csv = String::from(
+        "speed_ratio,weight,force_unit,time_unit,f_max_smooth,t_max_smooth,f_max_raw,t_max_raw\n",
+    );
+    for k in 0..8 {
+        let v = 10f64.powf(-2.0 + 2.0 * k as f64 / 7.0);
+        let (f, t) = (
+            0.6 * v.powf(4.0 / 3.0) * 100.0,
+            0.9 * v.powf(-2.0 / 3.0) * 0.5,
+        );
+        csv.push_str(&format!("{v},1e-9,100,0.5,{f},{t},{f},{t}\n"));
+    }
+    let table = dir.join("synthetic.csv");
+    std::fs::write(&table, csv).unwrap();
+    let out = bin()
+        .args([
+            "fit",
+            table.to_str().unwrap(),
+            "--json",
+            dir.join("fit.json").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out));
+    assert!(text(&out).contains("^1.333"), "{}", text(&out));
+    assert!(text(&out).contains("^-0.667"), "{}", text(&out));
+    assert!(dir.join("fit.json").exists());
+    let _ = std::fs::remove_dir_all(dir);
+}
