@@ -140,10 +140,9 @@ fn sweeps_resume_and_fits_read_tables() {
     // The scene as the sweep's [base] table.
     let mut sweep = String::new();
     for line in base.lines() {
-        let l = if line.starts_with('[') {
-            format!("[base.{}", &line[1..])
-        } else {
-            line.to_string()
+        let l = match line.strip_prefix('[') {
+            Some(rest) => format!("[base.{rest}"),
+            None => line.to_string(),
         };
         sweep.push_str(&l);
         sweep.push('\n');
