@@ -284,7 +284,8 @@ fn write_table(rows: &[Summary], path: &Path) -> Result<(), String> {
 }
 
 /// Fits `F_max/unit` and `t_max/unit` against `v0/v_b`, excluding the
-/// plateau (`F_max < 3 M g`), for the smoothed and the raw extraction.
+/// plateau (`F_max < 3 M g`), for the smoothed and the raw extraction; runs
+/// at the same `v0/v_b` (an ensemble of positions) are averaged first.
 pub fn fit(table: &Path, json: Option<&Path>) -> Result<(), String> {
     let text = std::fs::read_to_string(table).map_err(|e| format!("{}: {e}", table.display()))?;
     let mut lines = text.lines();
@@ -335,13 +336,57 @@ pub fn fit(table: &Path, json: Option<&Path>) -> Result<(), String> {
             num(ci_tr)?,
         ]);
     }
+    // Ensembles: rows with the same v0/v_b (several impact positions) are
+    // averaged, and the fit is made to the means.
+    let mut groups: Vec<(f64, Vec<[f64; 8]>)> = Vec::new();
+    for r in rows {
+        match groups.iter_mut().find(|g| g.0 == r[0]) {
+            Some(g) => g.1.push(r),
+            None => groups.push((r[0], vec![r])),
+        }
+    }
+    groups.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let stats = |v: &[f64]| {
+        let n = v.len() as f64;
+        let mean = v.iter().sum::<f64>() / n;
+        let sd = if v.len() > 1 {
+            (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+        } else {
+            f64::NAN
+        };
+        (mean, sd)
+    };
+    println!(
+        "{:>12} {:>5} {:>24} {:>24}",
+        "v0/v_b", "runs", "F_max/unit (mean ± sd)", "t_max/unit (mean ± sd)"
+    );
     let opts = scaling_fit::FitOptions::default();
-    let x: Vec<f64> = rows.iter().map(|r| r[0]).collect();
-    let plateau: Vec<f64> = rows.iter().map(|r| r[1] / r[2]).collect();
+    let x: Vec<f64> = groups.iter().map(|g| g.0).collect();
+    let plateau: Vec<f64> = groups.iter().map(|g| g.1[0][1] / g.1[0][2]).collect();
     let mut report = serde_json::Map::new();
+    let mut table = Vec::new();
     for (label, fi, ti) in [("smoothed", 4, 5), ("raw", 6, 7)] {
-        let fy: Vec<f64> = rows.iter().map(|r| r[fi] / r[2]).collect();
-        let ty: Vec<f64> = rows.iter().map(|r| r[ti] / r[3]).collect();
+        let mut fy = Vec::new();
+        let mut ty = Vec::new();
+        for g in &groups {
+            let f: Vec<f64> = g.1.iter().map(|r| r[fi] / r[2]).collect();
+            let t: Vec<f64> = g.1.iter().map(|r| r[ti] / r[3]).collect();
+            let ((fm, fs), (tm, ts)) = (stats(&f), stats(&t));
+            if label == "smoothed" {
+                println!(
+                    "{:>12.4e} {:>5} {:>13.4e} ± {:<9.2e} {:>13.4e} ± {:<9.2e}",
+                    g.0,
+                    g.1.len(),
+                    fm,
+                    fs,
+                    tm,
+                    ts
+                );
+                table.push(serde_json::json!({ "speed_ratio": g.0, "runs": g.1.len(), "force_mean": fm, "force_sd": fs, "time_mean": tm, "time_sd": ts }));
+            }
+            fy.push(fm);
+            ty.push(tm);
+        }
         let ff = scaling_fit::fit_power_law_excluding(&x, &fy, &plateau, &opts)
             .map_err(|e| format!("F_max ({label}): {e}"))?;
         // t_max over the same points as F_max (those off the plateau).
@@ -365,6 +410,7 @@ pub fn fit(table: &Path, json: Option<&Path>) -> Result<(), String> {
         );
         report.insert(label.into(), serde_json::json!({ "force": ff, "time": tf }));
     }
+    report.insert("means".into(), serde_json::Value::Array(table));
     if let Some(path) = json {
         let bytes = serde_json::to_vec_pretty(&report).map_err(|e| e.to_string())?;
         write_atomic(path, &bytes).map_err(|e| e.to_string())?;
