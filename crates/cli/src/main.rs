@@ -11,7 +11,7 @@ use std::time::Instant;
 use bed_prep::{Bed, BedCache, BedSpec};
 use clap::{Parser, Subcommand};
 use dem_core::{Dim2, Dim3, Parallelism, Space};
-use intruder::{ImpactRecord, ImpactSpec, run_impact};
+use intruder::{ImpactRecord, ImpactSpec};
 
 /// Fast DEM for high-speed intruder impact into granular beds.
 #[derive(Parser)]
@@ -46,6 +46,10 @@ enum Command {
         /// Output folder for the time series (CSV) and summary (JSON).
         #[arg(long, default_value = "granimpact-out")]
         out: PathBuf,
+        /// Write VTK snapshots (velocity, force, per-grain stress) at these
+        /// times since launch, comma separated, into the output folder.
+        #[arg(long, value_delimiter = ',')]
+        snapshots: Vec<f64>,
     },
     /// Run a sweep described by a TOML file (resumable).
     Sweep {
@@ -133,12 +137,20 @@ fn bed_for<S: Space>(spec: &BedSpec, par: Parallelism) -> Result<Bed<S>, String>
 }
 
 fn run_one(spec: &ImpactSpec, par: Parallelism) -> Result<ImpactRecord, String> {
+    run_with(spec, par, None)
+}
+
+fn run_with(
+    spec: &ImpactSpec,
+    par: Parallelism,
+    snaps: Option<intruder::Snapshots<'_>>,
+) -> Result<ImpactRecord, String> {
     if spec.bed.dimension == 2 {
         let bed = bed_for::<Dim2>(&spec.bed, par)?;
-        run_impact(spec, &bed, par).map_err(|e| e.to_string())
+        intruder::run_impact_with(spec, &bed, par, snaps).map_err(|e| e.to_string())
     } else {
         let bed = bed_for::<Dim3>(&spec.bed, par)?;
-        run_impact(spec, &bed, par).map_err(|e| e.to_string())
+        intruder::run_impact_with(spec, &bed, par, snaps).map_err(|e| e.to_string())
     }
 }
 
@@ -207,6 +219,7 @@ fn run(cli: Cli) -> Result<(), String> {
             scene,
             speed_ratio,
             out,
+            snapshots,
         } => {
             let mut spec = read_scene(scene.as_deref())?;
             if let Some(r) = speed_ratio {
@@ -217,8 +230,19 @@ fn run(cli: Cli) -> Result<(), String> {
                 }
                 spec.intruder.speed = r * spec.vb();
             }
+            let mut times = snapshots;
+            if let Some(bad) = times.iter().find(|t| !(t.is_finite() && **t >= 0.0)) {
+                return Err(format!(
+                    "invalid `--snapshots` time {bad}: must be finite and >= 0"
+                ));
+            }
+            times.sort_by(f64::total_cmp);
+            let snaps = (!times.is_empty()).then_some(intruder::Snapshots {
+                times: &times,
+                dir: &out,
+            });
             let start = Instant::now();
-            let rec = run_one(&spec, par)?;
+            let rec = run_with(&spec, par, snaps)?;
             let secs = start.elapsed().as_secs_f64();
             output::print_summary(&rec, secs);
             output::write_impact(&rec, &out)?;

@@ -211,3 +211,30 @@ fn sweeps_resume_and_fits_read_tables() {
     assert!(dir.join("fit.json").exists());
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn impact_writes_vtk_snapshots_when_asked() {
+    let dir = tmp("vtk");
+    let scene = small_scene(&dir);
+    let out = bin()
+        .args([
+            "impact",
+            "--scene",
+            scene.to_str().unwrap(),
+            "--out",
+            dir.join("out").to_str().unwrap(),
+            "--snapshots",
+            "0.05,0.2",
+            "--threads",
+            "2",
+        ])
+        .env("GRANIMPACT_CACHE", dir.join("cache"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out));
+    for k in 0..2 {
+        let vtk = std::fs::read_to_string(dir.join(format!("out/snapshot_{k:03}.vtk"))).unwrap();
+        assert!(vtk.contains("POINTS 301 double") && vtk.contains("TENSORS stress double"));
+    }
+    let _ = std::fs::remove_dir_all(dir);
+}

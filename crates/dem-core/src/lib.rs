@@ -41,6 +41,7 @@ mod neighbor;
 pub mod parallel;
 pub mod particles;
 pub mod simulation;
+pub mod snapshot;
 
 pub use contact_laws::{self, Angular, ContactLaw, Dim2, Dim3, Space, Vec2, Vec3, Vector};
 pub use domain::{Domain, Wall};

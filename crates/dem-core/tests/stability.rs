@@ -146,3 +146,32 @@ fn bad_configuration_is_rejected_with_the_field_name() {
         })
     ));
 }
+
+#[test]
+fn vtk_snapshots_hold_every_particle_and_a_balanced_stress() {
+    // Two grains pressed together: each carries the stress of one contact,
+    // σ = r ⊗ f / V with r along −n for the first grain, so σ_xx < 0
+    // (compression) and the tensor is symmetric for central forces.
+    let mut p = pair(-0.02, 0.0);
+    p.push(Vec2::new(5.0, 5.0), Vec2::zeros(), 0.5, 1.0)
+        .unwrap();
+    let sim = Simulation::new(p, law(), Domain::open(), Config::new(1e-3)).unwrap();
+    let stress = dem_core::snapshot::particle_stress(&sim);
+    let i = sim.particles().index_of(0).unwrap();
+    let f = 100.0 * 0.02;
+    let expected = -(0.5 - 0.01) * f / (std::f64::consts::PI * 0.25);
+    assert!((stress[i][0] - expected).abs() < 1e-12, "{:?}", stress[i]);
+    assert!(stress[i][1].abs() < 1e-12 && stress[i][3].abs() < 1e-12);
+    assert_eq!(stress[sim.particles().index_of(2).unwrap()], [0.0; 9]);
+    let dir = std::env::temp_dir().join(format!("dem-core-vtk-{}", std::process::id()));
+    let path = dir.join("snap.vtk");
+    dem_core::snapshot::write_vtk(&sim, &path, "test").unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.starts_with("# vtk DataFile Version 3.0"));
+    assert!(
+        text.contains("POINTS 3 double")
+            && text.contains("TENSORS stress double")
+            && text.contains("VECTORS force double")
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}

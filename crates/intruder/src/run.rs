@@ -87,11 +87,33 @@ pub fn run_impact<S: Space>(
     bed: &Bed<S>,
     parallelism: Parallelism,
 ) -> Result<ImpactRecord, ImpactError> {
+    run_impact_with(spec, bed, parallelism, None)
+}
+
+/// Where and when to write VTK snapshots during a run.
+#[derive(Copy, Clone, Debug)]
+pub struct Snapshots<'a> {
+    /// Times since launch (ascending); each snapshot is written at the first
+    /// step at or after its time.
+    pub times: &'a [f64],
+    /// Folder for `snapshot_000.vtk`, `snapshot_001.vtk`, ….
+    pub dir: &'a std::path::Path,
+}
+
+/// [`run_impact`], also writing VTK snapshots (particles with velocity,
+/// force and per-grain stress; see `dem_core::snapshot`).
+pub fn run_impact_with<S: Space>(
+    spec: &ImpactSpec,
+    bed: &Bed<S>,
+    parallelism: Parallelism,
+    snapshots: Option<Snapshots<'_>>,
+) -> Result<ImpactRecord, ImpactError> {
     spec.validate()?;
     spec.bed.law.visit::<S, _>(Runner {
         spec,
         bed,
         parallelism,
+        snapshots,
     })?
 }
 
@@ -99,12 +121,13 @@ struct Runner<'a, S: Space> {
     spec: &'a ImpactSpec,
     bed: &'a Bed<S>,
     parallelism: Parallelism,
+    snapshots: Option<Snapshots<'a>>,
 }
 
 impl<S: Space> LawVisitor<S> for Runner<'_, S> {
     type Output = Result<ImpactRecord, ImpactError>;
     fn visit<L: ContactLaw<S> + Copy + core::fmt::Debug + 'static>(self, law: L) -> Self::Output {
-        impact::<S, L>(self.spec, self.bed, law, self.parallelism)
+        impact::<S, L>(self.spec, self.bed, law, self.parallelism, self.snapshots)
     }
 }
 
@@ -113,6 +136,7 @@ fn impact<S: Space, L: ContactLaw<S>>(
     bed: &Bed<S>,
     law: L,
     parallelism: Parallelism,
+    snapshots: Option<Snapshots<'_>>,
 ) -> Result<ImpactRecord, ImpactError> {
     let up = S::DIM - 1;
     let mut particles = bed.particles.clone();
@@ -201,7 +225,21 @@ fn impact<S: Space, L: ContactLaw<S>>(
     let max_steps = ((cap + expected_contact + cap) / dt).ceil() as u64 + 10;
     let window = ((2.0 * t_c / dt).round() as usize).max(1);
     let mut trailing = 0.0;
+    let mut next_snapshot = 0usize;
+    let mut snapshot_error = None;
     let run = sim.run(max_steps, |s| {
+        if let Some(snap) = snapshots
+            && let Some(&when) = snap.times.get(next_snapshot)
+            && s.time() >= when
+        {
+            let path = snap.dir.join(format!("snapshot_{next_snapshot:03}.vtk"));
+            let title = format!("granimpact impact t = {:e}", s.time());
+            if let Err(e) = dem_core::snapshot::write_vtk(s, &path, &title) {
+                snapshot_error = Some(e);
+                return ControlFlow::Break(());
+            }
+            next_snapshot += 1;
+        }
         let x = sample(s);
         samples.push(x);
         trailing += x.force;
@@ -249,6 +287,9 @@ fn impact<S: Space, L: ContactLaw<S>>(
         ControlFlow::Continue(())
     });
     run?;
+    if let Some(e) = snapshot_error {
+        return Err(e.into());
+    }
     let peak = extract(&samples, dt, 2.0 * t_c);
     Ok(ImpactRecord {
         spec: spec.clone(),
