@@ -10,8 +10,8 @@ use dem_core::Space;
 use intruder::{ImpactRecord, ImpactSpec};
 use serde::{Deserialize, Serialize};
 
-/// The code version written into outputs.
-pub const CODE_VERSION: &str = env!("CARGO_PKG_VERSION");
+/// The code version written into outputs: crate version + git commit.
+pub const CODE_VERSION: &str = env!("GRANIMPACT_VERSION");
 
 /// 16 hex digits of FNV-1a-64 over the scene's JSON encoding.
 pub fn scene_hash(spec: &ImpactSpec) -> String {
