@@ -17,7 +17,8 @@ fn main() {
     let version = env!("CARGO_PKG_VERSION");
     let full = match git(&["rev-parse", "--short=12", "HEAD"]) {
         Some(hash) => {
-            let dirty = git(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| !s.is_empty());
+            let dirty = git(&["status", "--porcelain", "--untracked-files=no"])
+                .is_some_and(|s| !s.is_empty());
             format!("{version}+{hash}{}", if dirty { "-dirty" } else { "" })
         }
         None => version.to_string(),
