@@ -185,10 +185,11 @@ fn impact<S: Space, L: ContactLaw<S>>(
     let g = spec.bed.gravity;
     let t_c = contact_time::<S>(&spec.bed.law, d_min, m_min, v0);
     let dt = spec.dt_fraction * t_c;
-    let cfg = Config::<S>::new(dt)
+    let mut cfg = Config::<S>::new(dt)
         .with_gravity(S::from_fn(|k| if k == up { -g } else { 0.0 }))
         .with_skin(0.1 * d_min)
         .with_parallelism(parallelism);
+    cfg.max_overlap_ratio = spec.max_overlap;
     let mut sim = Simulation::new(particles, law, bed.domain.clone(), cfg)?;
     let d = spec.intruder.diameter;
     let cap = spec.stop.cap_factor * (d / v0).min((d / g).sqrt());

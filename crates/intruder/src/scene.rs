@@ -75,9 +75,19 @@ pub struct ImpactSpec {
     /// (the accuracy knob), in (0, 0.2].
     #[serde(default = "default_dt_fraction")]
     pub dt_fraction: f64,
+    /// Stability limit: the run stops with an error once an overlap exceeds
+    /// this fraction of the smaller diameter of the pair, in (0, 2]. Near
+    /// `v0 ≈ v_b` overlaps approach a grain size (as the paper notes); raise
+    /// it knowingly.
+    #[serde(default = "default_max_overlap")]
+    pub max_overlap: f64,
     /// Stop rule.
     #[serde(default)]
     pub stop: StopRule,
+}
+
+fn default_max_overlap() -> f64 {
+    0.5
 }
 
 fn default_dt_fraction() -> f64 {
@@ -109,6 +119,7 @@ impl ImpactSpec {
                 gap: 0.01,
             },
             dt_fraction: default_dt_fraction(),
+            max_overlap: default_max_overlap(),
             stop: StopRule::default(),
         }
     }
@@ -169,6 +180,9 @@ impl ImpactSpec {
         }
         if !(self.dt_fraction.is_finite() && self.dt_fraction > 0.0 && self.dt_fraction <= 0.2) {
             return Err(invalid("dt_fraction", self.dt_fraction, "in (0, 0.2]"));
+        }
+        if !(self.max_overlap > 0.0 && self.max_overlap <= 2.0) {
+            return Err(invalid("max_overlap", self.max_overlap, "in (0, 2]"));
         }
         let s = &self.stop;
         if !(s.relax_fraction > 0.0 && s.relax_fraction < 1.0) {
