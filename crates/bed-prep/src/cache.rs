@@ -16,20 +16,20 @@ use crate::spec::BedSpec;
 /// (and nothing else: not the thread count, which cannot change the bed)
 /// enters the key.
 pub fn cache_key(spec: &BedSpec) -> String {
+    let json = serde_json::to_string(spec).expect("a spec always encodes");
+    let bytes = [&FORMAT_VERSION.to_le_bytes()[..], json.as_bytes()].concat();
+    format!("{:016x}", fnv1a64(&bytes))
+}
+
+/// FNV-1a, 64 bits: a small, portable, specified hash for cache keys and
+/// scene hashes (not for security).
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    let mut feed = |bytes: &[u8]| {
-        for &b in bytes {
-            h ^= b as u64;
-            h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        }
-    };
-    feed(&FORMAT_VERSION.to_le_bytes());
-    feed(
-        serde_json::to_string(spec)
-            .expect("a spec always encodes")
-            .as_bytes(),
-    );
-    format!("{h:016x}")
+    for &b in bytes {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
 }
 
 /// Beds stored as `<dir>/<key>.bed` (+ `.bed.json`).

@@ -16,7 +16,6 @@
 //! springs (its forces then differ from the settled ones by at most μ f_n per
 //! contact until the springs reload; settle briefly if that matters).
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use dem_core::{Particles, Space};
@@ -91,27 +90,7 @@ pub fn crc32(bytes: &[u8]) -> u32 {
 /// Writes `bytes` to `path` atomically: a temporary file in the same
 /// folder, flushed and synced, then renamed over `path`.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), BedError> {
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).map_err(|e| io_error(dir, e))?;
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp: PathBuf = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(io_error(path, e));
-    }
-    Ok(())
+    dem_core::io::write_atomic(path, bytes).map_err(|e| io_error(path, e))
 }
 
 fn flatten<S: Space>(v: &[S::Vector]) -> Vec<f64> {

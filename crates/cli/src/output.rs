@@ -16,12 +16,7 @@ pub const CODE_VERSION: &str = env!("GRANIMPACT_VERSION");
 /// 16 hex digits of FNV-1a-64 over the scene's JSON encoding.
 pub fn scene_hash(spec: &ImpactSpec) -> String {
     let json = serde_json::to_string(spec).expect("a scene always encodes");
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in json.bytes() {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    format!("{h:016x}")
+    format!("{:016x}", bed_prep::fnv1a64(json.as_bytes()))
 }
 
 /// Peak numbers in scene and dimensionless units.

@@ -37,6 +37,7 @@
 pub mod domain;
 pub mod error;
 mod forces;
+pub mod io;
 mod neighbor;
 pub mod parallel;
 pub mod particles;

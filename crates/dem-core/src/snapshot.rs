@@ -110,28 +110,11 @@ pub fn write_vtk<S: Space, L: ContactLaw<S>>(
 }
 
 fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), DemError> {
-    use std::io::Write;
-    let io = |e: std::io::Error| {
+    crate::io::write_atomic(path, bytes).map_err(|e| {
         crate::error::invalid(
             "snapshot path",
             format!("{}: {e}", path.display()),
             "a writable file",
         )
-    };
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).map_err(io)?;
-    let tmp = dir.join(format!(
-        ".{}.tmp-{}",
-        path.file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default(),
-        std::process::id()
-    ));
-    let mut f = std::fs::File::create(&tmp).map_err(io)?;
-    f.write_all(bytes).map_err(io)?;
-    f.sync_all().map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(io)
+    })
 }
