@@ -213,9 +213,15 @@ impl BedSpec {
     /// frictional (μ = 0.5) Hertzian, e_n = 0.5 for two small grains at
     /// speed 1, g = 1 (prestress ρ g d/E* = 1e-4, close to the 2D scene's),
     /// periodic sides, a square base about twice as wide as deep.
+    ///
+    /// The tangential dashpot is `γ_t = γ_n/2`, LAMMPS's value when its
+    /// granular pair styles are given `gamma_t = NULL`. Without it the
+    /// tangential springs of a deep frictional bed ring undamped and a
+    /// 100,000-sphere bed never meets the static criterion (it lingered at
+    /// a max speed of 4e-3 sqrt(g d) for 100,000 steps; see BENCHMARKS.md).
     pub fn paper_3d(n: usize) -> Self {
         let m = <contact_laws::Dim3 as contact_laws::Space>::ball_measure(1.0);
-        let law = LawSpec::from_restitution::<contact_laws::Dim3>(
+        let mut law = LawSpec::from_restitution::<contact_laws::Dim3>(
             1.0e4,
             1.5,
             0.5,
@@ -225,6 +231,7 @@ impl BedSpec {
             1.0,
         )
         .expect("valid constants");
+        law.gamma_t = 0.5 * law.gamma_n;
         let width = (2.0 * n as f64).powf(1.0 / 3.0).round().max(8.0);
         Self {
             dimension: 3,

@@ -19,6 +19,7 @@ use crate::tangential::TangentialLaw;
 ///     relative_velocity: Vec2::new(0.1, -0.2),
 ///     pair_diameter: 1.0,
 ///     effective_mass: 0.4,
+///     radii: [0.5, 0.5],
 ///     dt: 1e-3,
 /// };
 /// let mut spring = Default::default();

@@ -18,6 +18,9 @@ pub struct ContactInput<S: Space> {
     pub pair_diameter: f64,
     /// Effective mass `m_i m_j/(m_i + m_j)` (`m_i` against a fixed wall).
     pub effective_mass: f64,
+    /// Radii `[r_i, r_j]` of the two bodies (`r_j = ∞` for a wall), so a law
+    /// can treat some pairs apart (see [`crate::BySize`]).
+    pub radii: [f64; 2],
     /// Time step, for laws that integrate a history (tangential springs).
     pub dt: f64,
 }
@@ -65,4 +68,21 @@ pub trait ContactLaw<S: Space>: Send + Sync {
     /// Elastic energy stored in a contact (normal and tangential springs),
     /// used for energy diagnostics.
     fn elastic_energy(&self, overlap: f64, pair_diameter: f64, history: &Self::History) -> f64;
+    /// [`ContactLaw::elastic_energy`] for a contact between bodies of radii
+    /// `[r_i, r_j]` (`r_j = ∞` for a wall). The default derives the pair
+    /// diameter and calls `elastic_energy`; laws that depend on more than
+    /// the pair diameter (such as [`crate::BySize`]) override it.
+    fn elastic_energy_between(
+        &self,
+        overlap: f64,
+        radii: [f64; 2],
+        history: &Self::History,
+    ) -> f64 {
+        let pair_diameter = if radii[1].is_finite() {
+            crate::pair_diameter(radii[0], radii[1])
+        } else {
+            4.0 * radii[0]
+        };
+        self.elastic_energy(overlap, pair_diameter, history)
+    }
 }

@@ -42,6 +42,7 @@ pub mod normal;
 pub mod pair;
 pub mod space;
 pub mod spec;
+pub mod split;
 pub mod tangential;
 
 pub use composite::Contact;
@@ -56,6 +57,7 @@ pub use pair::{
 };
 pub use space::{Angular, Dim2, Dim3, Linear, Space, Vec2, Vec3, Vector};
 pub use spec::{LawSpec, LawVisitor, NormalKind};
+pub use split::BySize;
 pub use tangential::{CundallStrack, Frictionless, TangentialLaw, TangentialSpring};
 
 /// Frictionless Hookean grains with viscous normal damping (the paper's 2D law).

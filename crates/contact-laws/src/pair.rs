@@ -102,6 +102,7 @@ pub fn pair_forces<S: Space, L: ContactLaw<S>>(
         relative_velocity,
         pair_diameter: pair_diameter(ri, rj),
         effective_mass: state.effective_mass,
+        radii: [ri, rj],
         dt,
     };
     let f = law.force(&input, history);
@@ -165,6 +166,7 @@ pub fn wall_forces<S: Space, L: ContactLaw<S>>(
         relative_velocity,
         pair_diameter: 4.0 * radius,
         effective_mass: mass,
+        radii: [radius, f64::INFINITY],
         dt,
     };
     let f = law.force(&input, history);

@@ -17,6 +17,7 @@ use crate::error::{ParameterError, non_negative, positive};
 use crate::law::ContactLaw;
 use crate::normal::{Hertzian, Hookean, PowerLaw};
 use crate::space::Space;
+use crate::split::BySize;
 use crate::tangential::{CundallStrack, Frictionless};
 
 /// A contact law described by its parameters.
@@ -195,6 +196,86 @@ impl LawSpec {
                 damping,
                 f,
             )),
+        })
+    }
+}
+
+impl LawSpec {
+    /// Builds a [`BySize`] law — `self` between grains, `large` for every
+    /// contact of a body of radius `> radius_above` — and hands it to
+    /// `visitor`.
+    ///
+    /// Both laws must belong to one type, so `large.alpha` must equal
+    /// `self.alpha`; if either has friction both get the Cundall–Strack
+    /// path (the frictionless one with `μ = 0`, which gives the same forces
+    /// at the cost of the spin and history work).
+    ///
+    /// ```
+    /// use contact_laws::{ContactLaw, Dim2, LawSpec, LawVisitor};
+    /// struct Tangential;
+    /// impl LawVisitor<Dim2> for Tangential {
+    ///     type Output = bool;
+    ///     fn visit<L: ContactLaw<Dim2> + Copy + std::fmt::Debug + 'static>(self, _: L) -> bool {
+    ///         L::TANGENTIAL
+    ///     }
+    /// }
+    /// let grains = LawSpec { modulus: 785.0, alpha: 1.0, gamma_n: 1.0, mu: 0.0, stiffness_ratio: 2.0 / 7.0, gamma_t: 0.0 };
+    /// let rough = LawSpec { mu: 0.3, ..grains };
+    /// assert!(grains.visit_by_size::<Dim2, _>(&rough, 2.0, Tangential)?);
+    /// let hertz = LawSpec { alpha: 1.5, ..grains };
+    /// assert_eq!(grains.visit_by_size::<Dim2, _>(&hertz, 2.0, Tangential).unwrap_err().field, "alpha");
+    /// # Ok::<(), contact_laws::ParameterError>(())
+    /// ```
+    pub fn visit_by_size<S: Space, V: LawVisitor<S>>(
+        &self,
+        large: &LawSpec,
+        radius_above: f64,
+        visitor: V,
+    ) -> Result<V::Output, ParameterError> {
+        self.validate()?;
+        large.validate()?;
+        if large.alpha != self.alpha {
+            return Err(ParameterError {
+                field: "alpha",
+                value: large.alpha,
+                allowed: "equal to the grain-grain law's alpha (one normal law per scene)",
+            });
+        }
+        positive("radius_above", radius_above)?;
+        let damping = |l: &LawSpec| Viscous { gamma_n: l.gamma_n };
+        let friction = |l: &LawSpec| CundallStrack {
+            mu: l.mu,
+            stiffness_ratio: l.stiffness_ratio,
+            gamma_t: l.gamma_t,
+        };
+        let frictional = self.mu > 0.0 || large.mu > 0.0;
+        macro_rules! split {
+            ($normal:expr) => {{
+                let (a, b) = ($normal(self), $normal(large));
+                if frictional {
+                    let law = BySize {
+                        grains: Contact::new(a, damping(self), friction(self)),
+                        large: Contact::new(b, damping(large), friction(large)),
+                        radius_above,
+                    };
+                    visitor.visit(law)
+                } else {
+                    let law = BySize {
+                        grains: Contact::new(a, damping(self), Frictionless),
+                        large: Contact::new(b, damping(large), Frictionless),
+                        radius_above,
+                    };
+                    visitor.visit(law)
+                }
+            }};
+        }
+        Ok(match self.normal_kind() {
+            NormalKind::Hookean => split!(|l: &LawSpec| Hookean { modulus: l.modulus }),
+            NormalKind::Hertzian => split!(|l: &LawSpec| Hertzian { modulus: l.modulus }),
+            NormalKind::PowerLaw => split!(|l: &LawSpec| PowerLaw {
+                modulus: l.modulus,
+                alpha: l.alpha,
+            }),
         })
     }
 }

@@ -2,7 +2,7 @@
 
 use std::ops::ControlFlow;
 
-use contact_laws::{ContactLaw, Space, pair_diameter};
+use contact_laws::{ContactLaw, Space};
 
 use crate::domain::Domain;
 use crate::error::{DemError, check_positive, invalid};
@@ -428,17 +428,22 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
                 let d = self.domain.separation(&p.position[i], &p.position[j]);
                 let overlap = p.radius[i] + p.radius[j] - S::norm_squared(&d).sqrt();
                 if overlap > 0.0 {
-                    let dij = pair_diameter(p.radius[i], p.radius[j]);
-                    e += self.law.elastic_energy(overlap, dij, &l.history[k]);
+                    e += self.law.elastic_energy_between(
+                        overlap,
+                        [p.radius[i], p.radius[j]],
+                        &l.history[k],
+                    );
                 }
             }
             for k in l.wall_offsets[i] as usize..l.wall_offsets[i + 1] as usize {
                 let wall = &self.domain.walls[l.wall_ids[k] as usize];
                 let overlap = p.radius[i] - wall.distance(&p.position[i]);
                 if overlap > 0.0 {
-                    e += self
-                        .law
-                        .elastic_energy(overlap, 4.0 * p.radius[i], &l.wall_history[k]);
+                    e += self.law.elastic_energy_between(
+                        overlap,
+                        [p.radius[i], f64::INFINITY],
+                        &l.wall_history[k],
+                    );
                 }
             }
         }

@@ -109,12 +109,23 @@ pub fn run_impact_with<S: Space>(
     snapshots: Option<Snapshots<'_>>,
 ) -> Result<ImpactRecord, ImpactError> {
     spec.validate()?;
-    spec.bed.law.visit::<S, _>(Runner {
+    let runner = Runner {
         spec,
         bed,
         parallelism,
         snapshots,
-    })?
+    };
+    match &spec.intruder.law {
+        None => spec.bed.law.visit::<S, _>(runner)?,
+        Some(large) => {
+            // Halfway between the largest grain and the intruder: only
+            // intruder contacts are above it (validate ensures D > d_max).
+            let radius_above = 0.25 * (spec.largest_grain_diameter() + spec.intruder.diameter);
+            spec.bed
+                .law
+                .visit_by_size::<S, _>(large, radius_above, runner)?
+        }
+    }
 }
 
 struct Runner<'a, S: Space> {
@@ -183,7 +194,19 @@ fn impact<S: Space, L: ContactLaw<S>>(
     )?;
 
     let g = spec.bed.gravity;
-    let t_c = contact_time::<S>(&spec.bed.law, d_min, m_min, v0);
+    let mut t_c = contact_time::<S>(&spec.bed.law, d_min, m_min, v0);
+    if let Some(large) = &spec.intruder.law {
+        // A grain on the intruder: pair diameter ≈ 2 d (D ≫ d), effective
+        // mass ≈ m (M ≫ m); `contact_time` takes the pair's diameter and
+        // twice its effective mass. A stiffer intruder law shortens t_c.
+        let d_pair = contact_laws::pair_diameter(0.5 * d_min, big_r);
+        t_c = t_c.min(contact_time::<S>(
+            large,
+            d_pair,
+            2.0 * m_min * mass / (m_min + mass),
+            v0,
+        ));
+    }
     let dt = spec.dt_fraction * t_c;
     let mut cfg = Config::<S>::new(dt)
         .with_gravity(S::from_fn(|k| if k == up { -g } else { 0.0 }))

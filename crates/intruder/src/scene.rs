@@ -1,6 +1,7 @@
 //! [`ImpactSpec`]: an impact scene as plain data.
 
 use bed_prep::BedSpec;
+use contact_laws::LawSpec;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{ImpactError, invalid};
@@ -25,6 +26,13 @@ pub struct IntruderSpec {
     /// arrives at `v0` up to `2 g gap`).
     #[serde(default = "default_gap")]
     pub gap: f64,
+    /// Contact law between the intruder and the grains (and walls); absent:
+    /// the grains' law. It must have the grains' `alpha`; its other
+    /// parameters are free (a stiffer, smoother or more dissipative
+    /// intruder). Needs `diameter` > the largest grain diameter, which is
+    /// how contacts are told apart.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub law: Option<LawSpec>,
 }
 
 fn centre() -> Vec<f64> {
@@ -117,6 +125,7 @@ impl ImpactSpec {
                 speed: speed_ratio * vb,
                 lateral: centre(),
                 gap: 0.01,
+                law: None,
             },
             dt_fraction: default_dt_fraction(),
             max_overlap: default_max_overlap(),
@@ -146,15 +155,7 @@ impl ImpactSpec {
         positive("intruder.diameter", i.diameter)?;
         positive("intruder.density", i.density)?;
         positive("intruder.speed", i.speed)?;
-        let d_max = match &self.bed.sizes {
-            bed_prep::SizeDistribution::Bidisperse {
-                diameter, ratio, ..
-            } => diameter * ratio,
-            bed_prep::SizeDistribution::Spread { diameter, spread } => diameter * (1.0 + spread),
-            bed_prep::SizeDistribution::List { diameters } => {
-                diameters.iter().copied().fold(0.0, f64::max)
-            }
-        };
+        let d_max = self.largest_grain_diameter();
         if i.diameter < d_max {
             return Err(invalid(
                 "intruder.diameter",
@@ -194,6 +195,50 @@ impl ImpactSpec {
         }
         positive("stop.hold_factor", s.hold_factor)?;
         positive("stop.cap_factor", s.cap_factor)?;
+        if let Some(law) = &self.intruder.law {
+            law.validate().map_err(|e| intruder_law_error(&e))?;
+            if law.alpha != self.bed.law.alpha {
+                return Err(invalid(
+                    "intruder.law.alpha",
+                    law.alpha,
+                    "equal to bed.law.alpha (one normal law per scene)",
+                ));
+            }
+            if i.diameter <= d_max {
+                return Err(invalid(
+                    "intruder.diameter",
+                    i.diameter,
+                    "> the largest grain diameter when intruder.law is given",
+                ));
+            }
+        }
         Ok(())
     }
+
+    /// The largest grain diameter the bed's size distribution allows.
+    pub fn largest_grain_diameter(&self) -> f64 {
+        match &self.bed.sizes {
+            bed_prep::SizeDistribution::Bidisperse {
+                diameter, ratio, ..
+            } => diameter * ratio.max(1.0),
+            bed_prep::SizeDistribution::Spread { diameter, spread } => diameter * (1.0 + spread),
+            bed_prep::SizeDistribution::List { diameters } => {
+                diameters.iter().copied().fold(0.0, f64::max)
+            }
+        }
+    }
+}
+
+/// Names an intruder-law parameter error by its scene path.
+fn intruder_law_error(e: &contact_laws::ParameterError) -> ImpactError {
+    let field = match e.field {
+        "modulus" => "intruder.law.modulus",
+        "alpha" => "intruder.law.alpha",
+        "gamma_n" => "intruder.law.gamma_n",
+        "mu" => "intruder.law.mu",
+        "stiffness_ratio" => "intruder.law.stiffness_ratio",
+        "gamma_t" => "intruder.law.gamma_t",
+        _ => "intruder.law",
+    };
+    invalid(field, e.value, e.allowed)
 }

@@ -59,5 +59,40 @@ fn small_2d_impact_makes_physical_sense() {
     // Bitwise reproducible at another thread count.
     let again = run_impact(&spec, &bed, Parallelism::Threads(1)).unwrap();
     assert!(again.samples == rec.samples);
+
+    // A separate intruder law equal to the grains' changes nothing (the
+    // grain–intruder contact time is longer than the grain–grain one, so
+    // dt stays), bitwise.
+    let mut same = spec.clone();
+    same.intruder.law = Some(spec.bed.law);
+    let split = run_impact(&same, &bed, Parallelism::Threads(2)).unwrap();
+    assert_eq!(split.dt, rec.dt);
+    assert!(split.samples == rec.samples);
+    // A 10× stiffer intruder: the grain–intruder contact, m_eff ≈ m and
+    // stiffness 10 K, is now the shortest, t_c = π sqrt(m_eff/(10 K)) vs
+    // π sqrt((m/2)/K) between grains: dt shrinks by sqrt(2 m_eff/(10 m)).
+    let mut stiff = spec.clone();
+    stiff.intruder.law = Some(contact_laws::LawSpec {
+        modulus: 10.0 * spec.bed.law.modulus,
+        ..spec.bed.law
+    });
+    let hard = run_impact(&stiff, &bed, Parallelism::Threads(2)).unwrap();
+    let m = bed
+        .particles
+        .masses()
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    let big = spec.intruder_mass();
+    let expected = (2.0 * (m * big / (m + big)) / (10.0 * m)).sqrt();
+    // Damping stretches both contact times by nearly the same factor (the
+    // dashpot is per unit effective mass): 2 % covers the difference.
+    assert!(
+        (hard.dt / rec.dt / expected - 1.0).abs() < 0.02,
+        "dt ratio {} vs {expected}",
+        hard.dt / rec.dt
+    );
+    assert!(hard.momentum_residual().abs() < 1e-9);
+    assert!(hard.samples != rec.samples);
     let _ = std::fs::remove_dir_all(dir);
 }

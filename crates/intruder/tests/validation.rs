@@ -37,7 +37,23 @@ fn bad_scenes_name_the_field() {
     let mut t = s.clone();
     t.stop.relax_fraction = 1.0;
     assert_eq!(field(t), "stop.relax_fraction");
-    let mut t = s;
+    let mut t = s.clone();
     t.stop.cap_factor = -1.0;
     assert_eq!(field(t), "stop.cap_factor");
+    let mut t = s.clone();
+    t.intruder.law = Some(contact_laws::LawSpec {
+        modulus: -1.0,
+        ..s.bed.law
+    });
+    assert_eq!(field(t), "intruder.law.modulus");
+    let mut t = s.clone();
+    t.intruder.law = Some(contact_laws::LawSpec {
+        alpha: 1.5,
+        ..s.bed.law
+    });
+    assert_eq!(field(t), "intruder.law.alpha");
+    let mut t = s.clone();
+    t.intruder.law = Some(s.bed.law);
+    t.intruder.diameter = 1.4; // as large as the big grains: indistinguishable
+    assert_eq!(field(t), "intruder.diameter");
 }
