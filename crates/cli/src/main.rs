@@ -2,6 +2,7 @@
 //! A thin layer over `bed-prep`, `intruder` and `scaling-fit`.
 
 mod output;
+mod suggest;
 mod sweep;
 
 use std::path::{Path, PathBuf};

@@ -16,7 +16,18 @@
 //! alpha = [1.0]
 //! intruder_density = [4.0]
 //! gravity = [0.1]
+//!
+//! # Optional: lists of any scene field, by its dotted path in the scene
+//! # (as printed by `scene --print-default`); every combination is run.
+//! [vary]
+//! "bed.law.gamma_n" = [0.5, 1.0]
+//! "intruder.diameter" = [5.0, 7.0]
 //! ```
+//!
+//! Runs that differ in anything but the speed and the lateral position form
+//! a *series*; the table labels each row with its series (the fields that
+//! differ from the base, e.g. `bed.law.mu=0.5`), and `fit` fits each series
+//! on its own.
 //!
 //! Each finished run is written atomically to `<out>/runs/<scene hash>.json`
 //! and skipped when the sweep is started again (a file from another code
@@ -24,6 +35,7 @@
 //! `<out>/results.csv` is rebuilt from the run files at the end.
 
 use std::fmt::Write as _;
+use std::io::IsTerminal as _;
 use std::path::Path;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -59,6 +71,8 @@ struct SweepFile {
     intruder_density: Vec<f64>,
     #[serde(default)]
     gravity: Vec<f64>,
+    #[serde(default)]
+    vary: toml::Table,
 }
 
 fn or_one(v: &[f64], default: f64) -> Vec<f64> {
@@ -92,26 +106,30 @@ fn scenes(file: &SweepFile) -> Result<Vec<ImpactSpec>, String> {
             }
         })
         .collect();
+    let variants = variants(&base, &file.vary)?;
     let mut out = Vec::new();
-    for &g in &or_one(&file.gravity, base.bed.gravity) {
-        for &mu in &or_one(&file.mu, base.bed.law.mu) {
-            for &alpha in &or_one(&file.alpha, base.bed.law.alpha) {
-                for &rho in &or_one(&file.intruder_density, base.intruder.density) {
-                    for &pos in &or_one(&file.positions, base.intruder.lateral[0]) {
-                        for &ratio in &ratios {
-                            let mut s = base.clone();
-                            s.bed.gravity = g;
-                            s.bed.law.mu = mu;
-                            s.bed.law.alpha = alpha;
-                            s.intruder.density = rho;
-                            s.intruder.lateral[0] = pos;
-                            s.intruder.speed = ratio * s.vb();
-                            s.validate().map_err(|e| {
-                                format!(
-                                    "sweep point (v0/v_b = {ratio}, μ = {mu}, α = {alpha}): {e}"
-                                )
-                            })?;
-                            out.push(s);
+    for variant in &variants {
+        let base = variant;
+        for &g in &or_one(&file.gravity, base.bed.gravity) {
+            for &mu in &or_one(&file.mu, base.bed.law.mu) {
+                for &alpha in &or_one(&file.alpha, base.bed.law.alpha) {
+                    for &rho in &or_one(&file.intruder_density, base.intruder.density) {
+                        for &pos in &or_one(&file.positions, base.intruder.lateral[0]) {
+                            for &ratio in &ratios {
+                                let mut s = base.clone();
+                                s.bed.gravity = g;
+                                s.bed.law.mu = mu;
+                                s.bed.law.alpha = alpha;
+                                s.intruder.density = rho;
+                                s.intruder.lateral[0] = pos;
+                                s.intruder.speed = ratio * s.vb();
+                                s.validate().map_err(|e| {
+                                    format!(
+                                        "sweep point (v0/v_b = {ratio}, μ = {mu}, α = {alpha}): {e}"
+                                    )
+                                })?;
+                                out.push(s);
+                            }
                         }
                     }
                 }
@@ -119,6 +137,116 @@ fn scenes(file: &SweepFile) -> Result<Vec<ImpactSpec>, String> {
         }
     }
     Ok(out)
+}
+
+/// The base scene with every combination of the `[vary]` lists applied, in
+/// key order (the last key varies fastest).
+fn variants(base: &ImpactSpec, vary: &toml::Table) -> Result<Vec<ImpactSpec>, String> {
+    let json = serde_json::to_value(base).expect("a scene always encodes");
+    let mut scenes = vec![json];
+    for (path, values) in vary {
+        let list = values
+            .as_array()
+            .ok_or_else(|| format!("`vary.\"{path}\"`: must be a list of values"))?;
+        if list.is_empty() {
+            return Err(format!("`vary.\"{path}\"`: the list is empty"));
+        }
+        let mut next = Vec::with_capacity(scenes.len() * list.len());
+        for scene in &scenes {
+            for v in list {
+                let mut s = scene.clone();
+                let v = serde_json::to_value(v).map_err(|e| format!("`vary.\"{path}\"`: {e}"))?;
+                set_path(&mut s, path, v)?;
+                next.push(s);
+            }
+        }
+        scenes = next;
+    }
+    scenes
+        .into_iter()
+        .map(|v| {
+            let spec: ImpactSpec = serde_json::from_value(v).map_err(|e| format!("[vary]: {e}"))?;
+            spec.validate().map_err(|e| format!("[vary]: {e}"))?;
+            Ok(spec)
+        })
+        .collect()
+}
+
+/// Sets the field at dotted `path` of a scene's JSON value; the field must
+/// exist (a typo is an error, with the nearest field name as a hint).
+fn set_path(
+    scene: &mut serde_json::Value,
+    path: &str,
+    value: serde_json::Value,
+) -> Result<(), String> {
+    let mut node = scene;
+    let mut walked = String::new();
+    for key in path.split('.') {
+        let obj = node
+            .as_object_mut()
+            .ok_or_else(|| format!("`vary.\"{path}\"`: `{walked}` has no fields"))?;
+        if !obj.contains_key(key) {
+            let names: Vec<&str> = obj.keys().map(String::as_str).collect();
+            let hint = crate::suggest::nearest(key, &names)
+                .map(|n| format!(" (did you mean `{n}`?)"))
+                .unwrap_or_default();
+            let at = if walked.is_empty() {
+                "the scene".to_string()
+            } else {
+                format!("`{walked}`")
+            };
+            return Err(format!(
+                "`vary.\"{path}\"`: {at} has no field `{key}`{hint}; fields: {}",
+                names.join(", ")
+            ));
+        }
+        if !walked.is_empty() {
+            walked.push('.');
+        }
+        walked.push_str(key);
+        node = obj.get_mut(key).expect("checked");
+    }
+    *node = value;
+    Ok(())
+}
+
+/// The fields of `scene` that differ from `base`, ignoring the speed and the
+/// lateral position: `path=value` joined by `;`, or `base` if none.
+pub fn series_label(base: &ImpactSpec, scene: &ImpactSpec) -> String {
+    fn walk(prefix: &str, a: &serde_json::Value, b: &serde_json::Value, out: &mut Vec<String>) {
+        match (a, b) {
+            (serde_json::Value::Object(x), serde_json::Value::Object(y)) => {
+                for (k, vb) in y {
+                    let p = if prefix.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{prefix}.{k}")
+                    };
+                    match x.get(k) {
+                        Some(va) => walk(&p, va, vb, out),
+                        None => out.push(format!("{p}={vb}")),
+                    }
+                }
+            }
+            _ if a != b => out.push(format!("{prefix}={b}")),
+            _ => {}
+        }
+    }
+    let strip = |s: &ImpactSpec| {
+        let mut s = s.clone();
+        s.intruder.speed = 1.0;
+        s.intruder.lateral.iter_mut().for_each(|x| *x = 0.5);
+        serde_json::to_value(s).expect("a scene always encodes")
+    };
+    let mut out = Vec::new();
+    walk("", &strip(base), &strip(scene), &mut out);
+    if out.is_empty() {
+        "base".into()
+    } else {
+        // Commas would break the CSV; a field's JSON never needs one here
+        // except in lists, which are rare in a series key.
+        out.join(";").replace(',', " ")
+    }
 }
 
 fn parse_shard(shard: Option<&str>) -> Result<(usize, usize), String> {
@@ -170,6 +298,7 @@ pub fn run(
     let done = AtomicUsize::new(0);
     let failures = Mutex::new(Vec::new());
     let start = Instant::now();
+    let tty = std::io::stderr().is_terminal();
     std::thread::scope(|scope| {
         for _ in 0..jobs.min(todo.len().max(1)) {
             scope.spawn(|| {
@@ -196,12 +325,16 @@ pub fn run(
                                 ));
                             }
                             let d = done.fetch_add(1, Ordering::SeqCst) + 1;
-                            let elapsed = start.elapsed().as_secs_f64();
-                            let eta = elapsed / d as f64 * (todo.len() - d) as f64;
-                            eprintln!(
-                                "[{d}/{}] v0/v_b = {:.3e} done in {secs:.1} s; ETA {eta:.0} s",
-                                todo.len(),
+                            let what = format!(
+                                "v0/v_b = {:.3e} in {secs:.1} s",
                                 s.intruder.speed / s.vb()
+                            );
+                            report_progress(
+                                tty,
+                                d,
+                                todo.len(),
+                                start.elapsed().as_secs_f64(),
+                                &what,
                             );
                         }
                         Err(e) => failures
@@ -213,9 +346,13 @@ pub fn run(
             });
         }
     });
+    if tty && !todo.is_empty() {
+        eprintln!();
+    }
     // The table, from every run file of the whole sweep present here.
     let rows: Vec<Summary> = all.iter().filter_map(|s| load_run(&runs, s)).collect();
-    write_table(&rows, &out.join("results.csv"))?;
+    let base = file.base.clone().unwrap_or_else(crate::default_scene);
+    write_table(&rows, &base, &out.join("results.csv"))?;
     eprintln!(
         "{} of {} runs in {}",
         rows.len(),
@@ -234,6 +371,24 @@ pub fn run(
     }
 }
 
+/// Progress after `done` of `total` runs: on a terminal one bar redrawn in
+/// place, otherwise one plain line per run (for logs and batch systems).
+fn report_progress(tty: bool, done: usize, total: usize, elapsed: f64, last: &str) {
+    let eta = elapsed / done as f64 * (total - done) as f64;
+    if tty {
+        const WIDTH: usize = 30;
+        let filled = done * WIDTH / total.max(1);
+        eprint!(
+            "\r[{}{}] {done}/{total} {:3.0}% elapsed {elapsed:.0} s, ETA {eta:.0} s (last: {last})\x1b[K",
+            "#".repeat(filled),
+            "-".repeat(WIDTH - filled),
+            100.0 * done as f64 / total.max(1) as f64,
+        );
+    } else {
+        eprintln!("[{done}/{total}] {last}; elapsed {elapsed:.0} s, ETA {eta:.0} s");
+    }
+}
+
 /// A finished run of `spec`, if its file exists, parses, and matches the
 /// scene and code version.
 fn load_run(runs: &Path, spec: &ImpactSpec) -> Option<Summary> {
@@ -243,16 +398,17 @@ fn load_run(runs: &Path, spec: &ImpactSpec) -> Option<Summary> {
     (s.scene_hash == hash && s.code_version == CODE_VERSION && &s.scene == spec).then_some(s)
 }
 
-const HEADER: &str = "scene_hash,code_version,seed,dimension,speed_ratio,v0,diameter,modulus,density,intruder_density,mu,alpha,gravity,weight,force_unit,time_unit,f_max_smooth,t_max_smooth,f_max_raw,t_max_raw,smoothing,window,stop,steps,dt";
+const HEADER: &str = "series,scene_hash,code_version,seed,dimension,speed_ratio,v0,diameter,modulus,density,intruder_density,mu,alpha,gravity,weight,force_unit,time_unit,f_max_smooth,t_max_smooth,f_max_raw,t_max_raw,smoothing,window,stop,steps,dt";
 
-fn write_table(rows: &[Summary], path: &Path) -> Result<(), String> {
+fn write_table(rows: &[Summary], base: &ImpactSpec, path: &Path) -> Result<(), String> {
     let mut s = String::new();
     let _ = writeln!(s, "{HEADER}");
     for r in rows {
         let sc = &r.scene;
         let _ = writeln!(
             s,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:?},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{:?},{},{}",
+            series_label(base, sc),
             r.scene_hash,
             r.code_version,
             r.seed,
@@ -312,7 +468,9 @@ pub fn fit(table: &Path, json: Option<&Path>) -> Result<(), String> {
         col("f_max_raw")?,
         col("t_max_raw")?,
     );
-    let mut rows = Vec::new();
+    // Tables without a series column (older ones) are one series.
+    let ci_series = header.iter().position(|h| *h == "series");
+    let mut series: Vec<(String, Vec<[f64; 8]>)> = Vec::new();
     for (k, line) in lines.enumerate() {
         let f: Vec<&str> = line.split(',').collect();
         let num = |i: usize| -> Result<f64, String> {
@@ -325,7 +483,7 @@ pub fn fit(table: &Path, json: Option<&Path>) -> Result<(), String> {
                 )
             })
         };
-        rows.push([
+        let row = [
             num(ci_v)?,
             num(ci_w)?,
             num(ci_fu)?,
@@ -334,12 +492,47 @@ pub fn fit(table: &Path, json: Option<&Path>) -> Result<(), String> {
             num(ci_ts)?,
             num(ci_fr)?,
             num(ci_tr)?,
-        ]);
+        ];
+        let label = ci_series
+            .and_then(|i| f.get(i))
+            .map_or("base", |s| *s)
+            .to_string();
+        match series.iter_mut().find(|s| s.0 == label) {
+            Some(s) => s.1.push(row),
+            None => series.push((label, vec![row])),
+        }
     }
+    let mut reports = serde_json::Map::new();
+    for (label, rows) in &series {
+        if series.len() > 1 {
+            println!("series {label}:");
+        }
+        reports.insert(label.clone(), fit_series(rows)?);
+    }
+    // One series: the report itself; several: one report per series label.
+    let report = if series.len() == 1 {
+        reports
+            .into_iter()
+            .next()
+            .map(|(_, r)| r)
+            .unwrap_or_default()
+    } else {
+        serde_json::Value::Object(reports)
+    };
+    if let Some(path) = json {
+        let bytes = serde_json::to_vec_pretty(&report).map_err(|e| e.to_string())?;
+        write_atomic(path, &bytes).map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+/// The fit of one series (rows: v0/v_b, M g, force unit, time unit, then
+/// smoothed and raw F_max, t_max).
+fn fit_series(rows: &[[f64; 8]]) -> Result<serde_json::Value, String> {
     // Ensembles: rows with the same v0/v_b (several impact positions) are
     // averaged, and the fit is made to the means.
     let mut groups: Vec<(f64, Vec<[f64; 8]>)> = Vec::new();
-    for r in rows {
+    for &r in rows {
         match groups.iter_mut().find(|g| g.0 == r[0]) {
             Some(g) => g.1.push(r),
             None => groups.push((r[0], vec![r])),
@@ -411,9 +604,5 @@ pub fn fit(table: &Path, json: Option<&Path>) -> Result<(), String> {
         report.insert(label.into(), serde_json::json!({ "force": ff, "time": tf }));
     }
     report.insert("means".into(), serde_json::Value::Array(table));
-    if let Some(path) = json {
-        let bytes = serde_json::to_vec_pretty(&report).map_err(|e| e.to_string())?;
-        write_atomic(path, &bytes).map_err(|e| e.to_string())?;
-    }
-    Ok(())
+    Ok(serde_json::Value::Object(report))
 }

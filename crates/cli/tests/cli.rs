@@ -182,6 +182,40 @@ fn sweeps_resume_and_fits_read_tables() {
         table
     );
 
+    // Any scene field can be varied by its path; the run already made (gap
+    // 0.01 at v0/v_b = 0.05) is found by its scene hash and not redone.
+    let sweep = std::fs::read_to_string(&spec).unwrap();
+    let varied =
+        sweep.replace("count = 2", "count = 1") + "\n[vary]\n\"intruder.gap\" = [0.01, 0.02]\n";
+    let vspec = dir.join("vary.toml");
+    std::fs::write(&vspec, &varied).unwrap();
+    let vrun = |spec: &std::path::Path| {
+        bin()
+            .args([
+                "sweep",
+                spec.to_str().unwrap(),
+                "--out",
+                dir.join("out").to_str().unwrap(),
+                "--threads",
+                "2",
+            ])
+            .env("GRANIMPACT_CACHE", dir.join("cache"))
+            .output()
+            .unwrap()
+    };
+    let out = vrun(&vspec);
+    assert!(out.status.success(), "{}", text(&out));
+    assert!(text(&out).contains("1 already done"), "{}", text(&out));
+    let vtable = std::fs::read_to_string(dir.join("out/results.csv")).unwrap();
+    assert!(vtable.starts_with("series,"), "{vtable}");
+    assert!(vtable.contains("\nbase,"), "{vtable}");
+    assert!(vtable.contains("\nintruder.gap=0.02,"), "{vtable}");
+    // A mistyped path is refused with a hint, before anything runs.
+    std::fs::write(&vspec, varied.replace("intruder.gap", "intruder.gpa")).unwrap();
+    let out = vrun(&vspec);
+    assert!(!out.status.success());
+    assert!(text(&out).contains("did you mean `gap`"), "{}", text(&out));
+
     // A synthetic table with a known law: F/KD = 0.6 (v0/v_b)^{4/3}, t v_b/D = 0.9 (v0/v_b)^{-2/3}.
     let mut csv = String::from(
         "speed_ratio,weight,force_unit,time_unit,f_max_smooth,t_max_smooth,f_max_raw,t_max_raw\n",
@@ -209,6 +243,38 @@ fn sweeps_resume_and_fits_read_tables() {
     assert!(text(&out).contains("^1.333"), "{}", text(&out));
     assert!(text(&out).contains("^-0.667"), "{}", text(&out));
     assert!(dir.join("fit.json").exists());
+
+    // Two series in one table are fitted apart: exponents 4/3 and 1.
+    let mut csv = String::from(
+        "series,speed_ratio,weight,force_unit,time_unit,f_max_smooth,t_max_smooth,f_max_raw,t_max_raw\n",
+    );
+    for (label, a) in [("bed.law.mu=0.5", 4.0 / 3.0), ("base", 1.0)] {
+        for k in 0..8 {
+            let v = 10f64.powf(-2.0 + 2.0 * k as f64 / 7.0);
+            let (f, t) = (v.powf(a) * 100.0, 0.9 * v.powf(-2.0 / 3.0) * 0.5);
+            csv.push_str(&format!("{label},{v},1e-9,100,0.5,{f},{t},{f},{t}\n"));
+        }
+    }
+    std::fs::write(&table, csv).unwrap();
+    let out = bin()
+        .args([
+            "fit",
+            table.to_str().unwrap(),
+            "--json",
+            dir.join("fit2.json").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out));
+    let o = text(&out);
+    assert!(
+        o.contains("series bed.law.mu=0.5") && o.contains("series base"),
+        "{o}"
+    );
+    assert!(o.contains("^1.333") && o.contains("^1.000"), "{o}");
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("fit2.json")).unwrap()).unwrap();
+    assert!(json.get("base").is_some() && json.get("bed.law.mu=0.5").is_some());
     let _ = std::fs::remove_dir_all(dir);
 }
 
