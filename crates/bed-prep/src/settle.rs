@@ -42,6 +42,8 @@ pub struct Progress {
     pub max_speed: f64,
     /// Force-balance residual.
     pub residual: f64,
+    /// Engine counters (steps, rebuilds, wall time per phase).
+    pub engine: dem_core::Stats,
 }
 
 /// Contact time of a head-on collision of two grains of diameter `d` and
@@ -280,6 +282,7 @@ impl<F: FnMut(&Progress)> Runner<'_, F> {
                     kinetic,
                     max_speed,
                     residual,
+                    engine: s.stats(),
                 });
             }
             if stop(s) {

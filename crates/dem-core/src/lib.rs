@@ -49,4 +49,6 @@ pub use domain::{Domain, Wall};
 pub use error::DemError;
 pub use parallel::Parallelism;
 pub use particles::Particles;
-pub use simulation::{Config, ContactRecord, ParticlesGuard, Partner, Simulation, Stats};
+pub use simulation::{
+    Config, ContactRecord, ParticlesGuard, Partner, PhaseTimes, Simulation, Stats,
+};

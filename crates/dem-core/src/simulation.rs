@@ -1,6 +1,7 @@
 //! The time loop: velocity Verlet over particles, walls and periodic axes.
 
 use std::ops::ControlFlow;
+use std::time::{Duration, Instant};
 
 use contact_laws::{ContactLaw, Space};
 
@@ -95,6 +96,30 @@ pub struct Stats {
     pub listed_pairs: usize,
     /// Largest overlap / smaller diameter in the last force evaluation.
     pub max_overlap_ratio: f64,
+    /// Wall-clock time spent in each phase of the step since the start.
+    pub times: PhaseTimes,
+}
+
+/// Wall-clock time per phase of [`Simulation::step`], summed over the run
+/// (measured with `Instant`, a few tens of ns per step; for benchmarks, not
+/// part of the physics).
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct PhaseTimes {
+    /// Neighbour-list rebuilds (binning, sorting, pair search, history carry-over).
+    pub neighbor: Duration,
+    /// The pair pass: contact forces of each owner and the per-pair reactions.
+    pub pair: Duration,
+    /// The gather pass: reactions summed per particle, closing half kick.
+    pub gather: Duration,
+    /// The opening half kick and drift, with the displacement check.
+    pub drift: Duration,
+}
+
+impl PhaseTimes {
+    /// Sum of the phases.
+    pub fn total(&self) -> Duration {
+        self.neighbor + self.pair + self.gather + self.drift
+    }
 }
 
 /// A DEM simulation of particles under a contact law `L` in space `S`.
@@ -130,6 +155,7 @@ pub struct Simulation<S: Space, L: ContactLaw<S>> {
     /// Owner-summed forces and torques of the force pass (scratch).
     owner_force: Vec<S::Vector>,
     owner_torque: Vec<S::Angular>,
+    times: PhaseTimes,
 }
 
 impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
@@ -167,6 +193,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             stale: false,
             owner_force: Vec::new(),
             owner_torque: Vec::new(),
+            times: PhaseTimes::default(),
         };
         sim.rebuild()?;
         sim.evaluate_forces(false)?;
@@ -216,6 +243,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             rebuilds: self.list.rebuilds,
             listed_pairs: self.list.partners.len(),
             max_overlap_ratio: self.max_overlap_ratio,
+            times: self.times,
         }
     }
 
@@ -249,6 +277,13 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
     }
 
     fn rebuild(&mut self) -> Result<(), DemError> {
+        let start = Instant::now();
+        let built = self.rebuild_list();
+        self.times.neighbor += start.elapsed();
+        built
+    }
+
+    fn rebuild_list(&mut self) -> Result<(), DemError> {
         self.list.rebuild(
             &mut self.particles,
             &self.domain,
@@ -275,6 +310,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             radius: &p.radius,
             mass: &p.mass,
         };
+        let start = Instant::now();
         let peak = if self.domain.any_periodic() {
             pair_pass::<S, L, true>(
                 &self.law,
@@ -300,6 +336,8 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
                 &self.pool,
             )
         };
+        let gathered = Instant::now();
+        self.times.pair += gathered - start;
         let bad = gather_pass(
             L::TANGENTIAL,
             &self.list,
@@ -315,6 +353,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             kick,
             &self.pool,
         );
+        self.times.gather += gathered.elapsed();
         self.max_overlap_ratio = peak.ratio;
         if let Some(i) = bad {
             return Err(DemError::Unstable {
@@ -350,6 +389,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
     /// One velocity-Verlet step.
     pub fn step(&mut self) -> Result<(), DemError> {
         let dt = self.config.dt;
+        let start = Instant::now();
         let p = &mut self.particles;
         let max_sq = drift_pass::<S>(
             L::TANGENTIAL,
@@ -366,6 +406,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             (-self.config.drag * dt).exp(),
             &self.pool,
         );
+        self.times.drift += start.elapsed();
         let half_skin = 0.5 * self.config.skin;
         if self.stale || max_sq.is_nan() || max_sq > half_skin * half_skin {
             self.rebuild()?;

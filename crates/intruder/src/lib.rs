@@ -15,5 +15,5 @@ pub mod scene;
 
 pub use error::ImpactError;
 pub use extract::{Extraction, Sample, extract};
-pub use run::{ImpactRecord, Snapshots, StopReason, run_impact, run_impact_with};
+pub use run::{ImpactRecord, Snapshots, StopReason, launch_position, run_impact, run_impact_with};
 pub use scene::{ImpactSpec, IntruderSpec, StopRule};

@@ -37,6 +37,8 @@ pub enum StopReason {
     Stopped,
     /// The time cap was reached.
     Cap,
+    /// The step cap (`stop.max_steps`) was reached.
+    Steps,
 }
 
 /// The result of one impact.
@@ -60,6 +62,13 @@ pub struct ImpactRecord {
     pub samples: Vec<Sample>,
     /// The extracted peak (`None` if the intruder never touched a grain).
     pub peak: Option<Extraction>,
+    /// Engine counters at the end (steps, rebuilds, time per phase); not
+    /// stored in files.
+    #[serde(skip)]
+    pub engine: dem_core::Stats,
+    /// Number of bodies simulated (grains + intruder).
+    #[serde(default)]
+    pub bodies: usize,
 }
 
 impl ImpactRecord {
@@ -142,24 +151,14 @@ impl<S: Space> LawVisitor<S> for Runner<'_, S> {
     }
 }
 
-fn impact<S: Space, L: ContactLaw<S>>(
-    spec: &ImpactSpec,
-    bed: &Bed<S>,
-    law: L,
-    parallelism: Parallelism,
-    snapshots: Option<Snapshots<'_>>,
-) -> Result<ImpactRecord, ImpactError> {
+/// Where the intruder of `spec` starts above `bed`: at its lateral position,
+/// as high as needed to clear every grain under it, plus `gap` mean grain
+/// diameters.
+pub fn launch_position<S: Space>(spec: &ImpactSpec, bed: &Bed<S>) -> S::Vector {
     let up = S::DIM - 1;
-    let mut particles = bed.particles.clone();
+    let particles = &bed.particles;
     let n = particles.len();
-    let radii = particles.radii();
-    let d_mean = 2.0 * radii.iter().sum::<f64>() / n as f64;
-    let d_min = 2.0 * radii.iter().copied().fold(f64::INFINITY, f64::min);
-    let m_min = particles
-        .masses()
-        .iter()
-        .copied()
-        .fold(f64::INFINITY, f64::min);
+    let d_mean = 2.0 * particles.radii().iter().sum::<f64>() / n.max(1) as f64;
     let big_r = 0.5 * spec.intruder.diameter;
     let h = spec.bed.horizontal();
     let centre = S::from_fn(|k| {
@@ -183,9 +182,31 @@ fn impact<S: Space, L: ContactLaw<S>>(
         }
     }
     z += spec.intruder.gap * d_mean;
+    S::from_fn(|k| if k == up { z } else { S::component(&centre, k) })
+}
+
+fn impact<S: Space, L: ContactLaw<S>>(
+    spec: &ImpactSpec,
+    bed: &Bed<S>,
+    law: L,
+    parallelism: Parallelism,
+    snapshots: Option<Snapshots<'_>>,
+) -> Result<ImpactRecord, ImpactError> {
+    let up = S::DIM - 1;
+    let mut particles = bed.particles.clone();
+    let n = particles.len();
+    let radii = particles.radii();
+    let d_mean = 2.0 * radii.iter().sum::<f64>() / n as f64;
+    let d_min = 2.0 * radii.iter().copied().fold(f64::INFINITY, f64::min);
+    let m_min = particles
+        .masses()
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    let big_r = 0.5 * spec.intruder.diameter;
+    let x0 = launch_position(spec, bed);
     let mass = spec.intruder_mass();
     let v0 = spec.intruder.speed;
-    let x0 = S::from_fn(|k| if k == up { z } else { S::component(&centre, k) });
     let id = particles.push(
         x0,
         S::from_fn(|k| if k == up { -v0 } else { 0.0 }),
@@ -276,6 +297,10 @@ fn impact<S: Space, L: ContactLaw<S>>(
             t0 = Some(t);
         }
         let Some(start) = t0 else {
+            if rule.max_steps.is_some_and(|m| samples.len() as u64 >= m) {
+                reason = StopReason::Steps;
+                return ControlFlow::Break(());
+            }
             return if t > cap + 10.0 * expected_contact {
                 ControlFlow::Break(())
             } else {
@@ -308,6 +333,10 @@ fn impact<S: Space, L: ContactLaw<S>>(
             reason = StopReason::Cap;
             return ControlFlow::Break(());
         }
+        if rule.max_steps.is_some_and(|m| samples.len() as u64 >= m) {
+            reason = StopReason::Steps;
+            return ControlFlow::Break(());
+        }
         ControlFlow::Continue(())
     });
     run?;
@@ -325,5 +354,7 @@ fn impact<S: Space, L: ContactLaw<S>>(
         stop: reason,
         samples,
         peak,
+        engine: sim.stats(),
+        bodies: sim.particles().len(),
     })
 }

@@ -56,6 +56,10 @@ pub struct StopRule {
     /// Hard cap on the time after first contact, in units of
     /// `min(D/v0, sqrt(D/g))` (> 0).
     pub cap_factor: f64,
+    /// Optional hard cap on the number of steps (≥ 1), for benchmarks and
+    /// quick looks; the run then ends as `steps`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_steps: Option<u64>,
 }
 
 impl Default for StopRule {
@@ -64,6 +68,7 @@ impl Default for StopRule {
             relax_fraction: 0.5,
             hold_factor: 2.0,
             cap_factor: 10.0,
+            max_steps: None,
         }
     }
 }
@@ -195,6 +200,9 @@ impl ImpactSpec {
         }
         positive("stop.hold_factor", s.hold_factor)?;
         positive("stop.cap_factor", s.cap_factor)?;
+        if s.max_steps == Some(0) {
+            return Err(invalid("stop.max_steps", 0, ">= 1"));
+        }
         if let Some(law) = &self.intruder.law {
             law.validate().map_err(|e| intruder_law_error(&e))?;
             if law.alpha != self.bed.law.alpha {

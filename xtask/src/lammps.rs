@@ -1,0 +1,320 @@
+//! Scene (c) side by side with LAMMPS (`cargo xtask bench --vs-lammps`).
+//!
+//! The same bed (exported as a LAMMPS data file, the intruder as atom type
+//! 2 at the same launch position and speed), the same time step and number
+//! of steps, run by `lmp` on one core with `pair_style gran/hertz/history`
+//! (LAMMPS's fastest style with Hertz normal forces, tangential history and
+//! friction) and by us at 1 thread. The law is matched as follows.
+//!
+//! - Normal elastic force: LAMMPS's `sqrt(δ R_eff) k_n δ` with
+//!   `R_eff = R_i R_j/(R_i + R_j) = d_ij/4` equals ours,
+//!   `E* d_ij² (δ/d_ij)^{3/2}`, for `k_n = 2 E*` (walls: `R_eff = R_i` and our
+//!   pair diameter `2 d_i`, again `k_n = 2 E*`).
+//! - Tangential spring: ours is `κ` times the secant normal stiffness,
+//!   `κ E* sqrt(d_ij δ) = 2 κ E* sqrt(R_eff δ)`, i.e. LAMMPS's
+//!   `k_t sqrt(R_eff δ)` with `k_t = 2 κ E*`; the Coulomb cap is `μ` times
+//!   the normal force in both.
+//! - **Damping differs in form**: LAMMPS's Hertz styles scale the dashpot by
+//!   `sqrt(δ R_eff)`, ours is a constant rate per effective mass. LAMMPS's
+//!   `γ_n` is calibrated here so that two small grains at relative speed 1
+//!   have the same restitution as ours (0.5); `γ_t = γ_n/2` in both. At other
+//!   speeds the two restitutions differ (ours is speed-dependent in the
+//!   other direction), which is the main physical difference between the
+//!   two runs.
+//! - Neighbours: skin 0.1 d with `neighbor … multi` and
+//!   `comm_modify mode multi`, as LAMMPS needs for a 10:1 size ratio.
+
+use std::fmt::Write as _;
+use std::path::Path;
+use std::process::Command;
+
+use bed_prep::BedCache;
+use bed_prep::lammps::DataFile;
+use contact_laws::{Dim3, Space};
+use dem_core::Parallelism;
+use intruder::launch_position;
+
+use crate::scenes::{Scene, impact_scene};
+
+/// Restitution of a head-on collision of two grains (diameter `d`, mass `m`)
+/// at speed `v` under LAMMPS's Hertz law with damping `gamma` (RK4).
+fn lammps_restitution(kn: f64, gamma: f64, d: f64, m: f64, v: f64) -> f64 {
+    let (m_eff, r_eff) = (0.5 * m, 0.25 * d);
+    let accel = |x: f64, u: f64| {
+        let x = x.max(0.0);
+        -(x * r_eff).sqrt() * (kn * x + m_eff * gamma * u) / m_eff
+    };
+    // Time scale of the contact, for the step.
+    let delta_max = (1.25 * m_eff * v * v / (kn * r_eff.sqrt())).powf(0.4);
+    let h = delta_max / v / 4000.0;
+    let (mut x, mut u) = (0.0f64, v);
+    for _ in 0..10_000_000 {
+        let k1 = (u, accel(x, u));
+        let k2 = (
+            u + 0.5 * h * k1.1,
+            accel(x + 0.5 * h * k1.0, u + 0.5 * h * k1.1),
+        );
+        let k3 = (
+            u + 0.5 * h * k2.1,
+            accel(x + 0.5 * h * k2.0, u + 0.5 * h * k2.1),
+        );
+        let k4 = (u + h * k3.1, accel(x + h * k3.0, u + h * k3.1));
+        x += h / 6.0 * (k1.0 + 2.0 * k2.0 + 2.0 * k3.0 + k4.0);
+        u += h / 6.0 * (k1.1 + 2.0 * k2.1 + 2.0 * k3.1 + k4.1);
+        if x <= 0.0 {
+            return -u / v;
+        }
+    }
+    0.0
+}
+
+/// LAMMPS's `γ_n` giving restitution `e` at speed `v` (bisection).
+fn calibrate_gamma(kn: f64, e: f64, d: f64, m: f64, v: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    while lammps_restitution(kn, hi, d, m, v) > e {
+        hi *= 2.0;
+    }
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if lammps_restitution(kn, mid, d, m, v) > e {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Our restitution for the same pair (the closed comparison of the law).
+fn our_restitution(law: &contact_laws::LawSpec, d: f64, m: f64, v: f64) -> f64 {
+    let damping = contact_laws::Viscous {
+        gamma_n: law.gamma_n,
+    };
+    contact_laws::binary_collision::<Dim3, _>(
+        &contact_laws::Hertzian {
+            modulus: law.modulus,
+        },
+        &damping,
+        d,
+        0.5 * m,
+        v,
+    )
+    .restitution
+}
+
+struct LammpsRun {
+    loop_seconds: f64,
+    steps: u64,
+    atoms: usize,
+    f_max: f64,
+    t_max: f64,
+}
+
+fn parse_log(log: &str) -> Option<(f64, u64, usize)> {
+    // "Loop time of 12.3 on 1 procs for 2000 steps with 100001 atoms"
+    let line = log.lines().rev().find(|l| l.starts_with("Loop time of"))?;
+    let w: Vec<&str> = line.split_whitespace().collect();
+    Some((
+        w.get(3)?.parse().ok()?,
+        w.get(8)?.parse().ok()?,
+        w.get(11)?.parse().ok()?,
+    ))
+}
+
+/// Raw peak of the grain force `F = f_z + M g` recorded each step, and its
+/// time after the first step with `F > 0` (our raw extraction).
+fn peak(forces: &[f64], weight: f64, dt: f64) -> (f64, f64) {
+    let f: Vec<f64> = forces.iter().map(|x| x + weight).collect();
+    let Some(first) = f.iter().position(|&x| x > 1e-12 * weight) else {
+        return (0.0, 0.0);
+    };
+    let (k, &fmax) = f
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .expect("non-empty");
+    (fmax, (k as f64 - first as f64) * dt)
+}
+
+fn run_lammps(quick: bool, dir: &Path) -> Result<(LammpsRun, crate::Measurement, String), String> {
+    let spec = impact_scene(Scene::Impact3d, quick);
+    let cache = BedCache::default_location();
+    let (bed, _) = cache
+        .get_or_make::<Dim3>(&spec.bed, Parallelism::default(), |_| {})
+        .map_err(|e| e.to_string())?;
+    let law = spec.bed.law;
+    let e_star = law.modulus;
+    let kn = 2.0 * e_star;
+    let kt = 2.0 * law.stiffness_ratio * e_star;
+    let m_small = <Dim3 as Space>::ball_measure(1.0) * spec.bed.density;
+    let e_ours = our_restitution(&law, 1.0, m_small, 1.0);
+    let gn = calibrate_gamma(kn, e_ours, 1.0, m_small, 1.0);
+    let gt = if law.gamma_n > 0.0 {
+        gn * law.gamma_t / law.gamma_n
+    } else {
+        0.0
+    };
+    // The same dt as ours (scene (c) at 1 thread reports it).
+    let ours = crate::measure(Scene::Impact3d, 1, quick)?;
+    let dt = ours.dt;
+    let steps = ours.steps;
+
+    let mut particles = bed.particles.clone();
+    let x0 = launch_position(&spec, &bed);
+    let v0 = spec.intruder.speed;
+    let mass = spec.intruder_mass();
+    let id = particles
+        .push(
+            x0,
+            <Dim3 as Space>::from_fn(|k| if k == 2 { -v0 } else { 0.0 }),
+            0.5 * spec.intruder.diameter,
+            mass,
+        )
+        .map_err(|e| e.to_string())?;
+    let top = particles
+        .positions()
+        .iter()
+        .map(|x| x.z)
+        .fold(0.0, f64::max)
+        + spec.intruder.diameter;
+    let h = spec.bed.horizontal();
+    let mut data = DataFile::from_particles(&particles, [[0.0, h[0]], [0.0, h[1]], [-1.0, top]]);
+    let atom_id = u64::from(id) + 1;
+    for a in &mut data.atoms {
+        if a.id == atom_id {
+            a.kind = 2;
+        }
+    }
+    // Two atom types in the header.
+    std::fs::write(dir.join("bed.data"), data.to_text()).map_err(|e| e.to_string())?;
+    let skin = 0.1;
+    let mu = law.mu;
+    let input = format!(
+        "# granimpact scene (c) for LAMMPS: written by `cargo xtask bench --vs-lammps`
+units lj
+atom_style sphere
+dimension 3
+boundary p p fm
+atom_modify map array
+comm_modify mode multi vel yes
+read_data bed.data
+pair_style gran/hertz/history {kn} {kt} {gn} {gt} {mu} 1
+pair_coeff * *
+neighbor {skin} multi
+neigh_modify delay 0 every 1 check yes
+fix integrate all nve/sphere
+fix weight all gravity {g} vector 0 0 -1
+fix floor all wall/gran hertz/history {kn} {kt} {gn} {gt} {mu} 1 zplane 0.0 NULL
+timestep {dt}
+variable fz equal fz[{atom_id}]
+fix record all print 1 \"${{fz}}\" file force.txt screen no
+thermo 500
+run {steps}
+",
+        g = spec.bed.gravity,
+    );
+    std::fs::write(dir.join("in.impact"), &input).map_err(|e| e.to_string())?;
+    let out = Command::new("lmp")
+        .args(["-in", "in.impact", "-log", "log.lammps", "-screen", "none"])
+        .env("OMP_NUM_THREADS", "1")
+        .current_dir(dir)
+        .output()
+        .map_err(|e| format!("running lmp: {e}"))?;
+    let log = std::fs::read_to_string(dir.join("log.lammps")).unwrap_or_default();
+    if !out.status.success() {
+        let tail: Vec<&str> = log.lines().rev().take(15).collect();
+        return Err(format!(
+            "lmp failed (input and log in {}): {}",
+            dir.display(),
+            tail.into_iter().rev().collect::<Vec<_>>().join("\n")
+        ));
+    }
+    let (loop_seconds, lsteps, atoms) =
+        parse_log(&log).ok_or("no \"Loop time\" line in the LAMMPS log")?;
+    let forces: Vec<f64> = std::fs::read_to_string(dir.join("force.txt"))
+        .map_err(|e| e.to_string())?
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .filter_map(|l| l.trim().parse().ok())
+        .collect();
+    let weight = mass * spec.bed.gravity;
+    let (f_max, t_max) = peak(&forces, weight, dt);
+    let mut notes = String::new();
+    let _ = writeln!(
+        notes,
+        "- LAMMPS `pair_style gran/hertz/history {kn} {kt} {gn:.6} {gt:.6} {mu} 1` (k_n = 2E*, k_t = 2κE*, γ_n calibrated to our restitution {e_ours:.4} at v = 1 for two small grains; LAMMPS restitution there: {:.4}), the same dt = {dt:.4e} and {steps} steps; input written to `{}`.",
+        lammps_restitution(kn, gn, 1.0, m_small, 1.0),
+        dir.join("in.impact").display()
+    );
+    let _ = writeln!(
+        notes,
+        "- Restitution at v = 0.1 and 10 (two small grains): ours {:.3} / {:.3}, LAMMPS {:.3} / {:.3} — the dashpots differ in form (see `xtask/src/lammps.rs`).",
+        our_restitution(&law, 1.0, m_small, 0.1),
+        our_restitution(&law, 1.0, m_small, 10.0),
+        lammps_restitution(kn, gn, 1.0, m_small, 0.1),
+        lammps_restitution(kn, gn, 1.0, m_small, 10.0),
+    );
+    Ok((
+        LammpsRun {
+            loop_seconds,
+            steps: lsteps,
+            atoms,
+            f_max,
+            t_max,
+        },
+        ours,
+        notes,
+    ))
+}
+
+/// The LAMMPS comparison as a Markdown section.
+pub fn compare(quick: bool) -> Result<String, String> {
+    let found = Command::new("lmp")
+        .arg("-h")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !found {
+        return Err(
+            "`--vs-lammps` needs LAMMPS's `lmp` on the PATH (Debian: apt-get install lammps)"
+                .into(),
+        );
+    }
+    let dir = std::env::temp_dir().join(format!("granimpact-vs-lammps-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    let (l, ours, mut s) = run_lammps(quick, &dir)?;
+    let ns_l = l.loop_seconds * 1e9 / (l.atoms as f64 * l.steps as f64);
+    let ns_o = ours.ns_per_particle_step(ours.wall);
+    let (fo, to) = (
+        ours.f_max_raw.unwrap_or(f64::NAN),
+        ours.t_max_raw.unwrap_or(f64::NAN),
+    );
+    let _ = writeln!(
+        s,
+        "\n| code | bodies | steps | ns / particle-step (1 core) | particle-steps / s | F_max (raw) | t_max (raw) |\n|---|---:|---:|---:|---:|---:|---:|"
+    );
+    let _ = writeln!(
+        s,
+        "| granimpact | {} | {} | {ns_o:.1} | {:.3e} | {fo:.4e} | {to:.4e} |",
+        ours.bodies,
+        ours.steps,
+        1e9 / ns_o
+    );
+    let _ = writeln!(
+        s,
+        "| LAMMPS 29Sep2021 `gran/hertz/history` | {} | {} | {ns_l:.1} | {:.3e} | {:.4e} | {:.4e} |",
+        l.atoms,
+        l.steps,
+        1e9 / ns_l,
+        l.f_max,
+        l.t_max
+    );
+    let _ = writeln!(
+        s,
+        "\n**Speed ratio (LAMMPS time / ours): {:.2}×** (goal ≥ 4×). F_max differs by {:+.1} %, t_max by {:+.1} % (ours relative to LAMMPS). LAMMPS's time is its `Loop time` (setup excluded); ours is the whole run including setup ({:.2} s).",
+        ns_l / ns_o,
+        100.0 * (fo / l.f_max - 1.0),
+        100.0 * (to / l.t_max - 1.0),
+        ours.wall
+    );
+    Ok(format!("\n### Scene (c) side by side with LAMMPS\n\n{s}"))
+}

@@ -1,0 +1,300 @@
+//! Project tasks.
+//!
+//! `cargo xtask bench [--quick] [--threads 1,2] [--vs-lammps] [--no-write]`
+//! runs the standard benchmark scenes, each in a fresh process (so peak
+//! memory is per scene), at each thread count, and prints ns per
+//! particle-step with the split neighbour / pair / gather / drift / other
+//! and the peak resident memory per particle. A full run (not `--quick`)
+//! rewrites the `cargo xtask bench` section of `BENCHMARKS.md`.
+//!
+//! Scenes:
+//! - (a) 2D 10,000-disk impact, Hookean, μ = 0: the paper's Fig. 3a scene at
+//!   v0/v_b = 0.1;
+//! - (b) the same with μ = 0.5 and α = 1.5;
+//! - (c) 3D 100,000-sphere Hertz impact, μ = 0.5, v0/v_b = 0.1, D = 10 d;
+//! - (d) settling of the 3D bed (the first steps of its protocol).
+//!
+//! Impacts run a fixed number of steps from launch (`stop.max_steps`), so
+//! every thread count times the same work. Beds come from the bed cache
+//! (`$GRANIMPACT_CACHE`), made on first use. `--quick` shrinks every scene to
+//! a few hundred or thousand grains and steps (what CI runs).
+//!
+//! `--vs-lammps` (needs `lmp` on the PATH) runs scene (c) in LAMMPS too; see
+//! [`lammps`].
+
+mod lammps;
+mod scenes;
+
+use std::path::Path;
+use std::process::{Command, ExitCode};
+
+use serde::{Deserialize, Serialize};
+
+use crate::scenes::Scene;
+
+/// One measured run.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Measurement {
+    scene: String,
+    threads: usize,
+    bodies: usize,
+    steps: u64,
+    rebuilds: u64,
+    listed_pairs: usize,
+    wall: f64,
+    neighbor: f64,
+    pair: f64,
+    gather: f64,
+    drift: f64,
+    /// Time step.
+    dt: f64,
+    /// Peak resident memory of the process (bytes), if the OS tells.
+    peak_rss: Option<u64>,
+    /// Raw peak force on the intruder and its time after first contact.
+    f_max_raw: Option<f64>,
+    t_max_raw: Option<f64>,
+}
+
+impl Measurement {
+    fn ns_per_particle_step(&self, seconds: f64) -> f64 {
+        seconds * 1e9 / (self.bodies as f64 * self.steps as f64)
+    }
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("bench") => bench(&args[1..]),
+        Some("bench-one") => bench_one(&args[1..]),
+        _ => Err(
+            "usage: cargo xtask bench [--quick] [--threads 1,2] [--vs-lammps] [--no-write]".into(),
+        ),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("xtask: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+struct Options {
+    quick: bool,
+    threads: Vec<usize>,
+    vs_lammps: bool,
+    write: bool,
+    scenes: Vec<Scene>,
+}
+
+fn parse(args: &[String]) -> Result<Options, String> {
+    let mut o = Options {
+        quick: false,
+        threads: vec![1, 2],
+        vs_lammps: false,
+        write: true,
+        scenes: Scene::ALL.to_vec(),
+    };
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--quick" => o.quick = true,
+            "--vs-lammps" => o.vs_lammps = true,
+            "--no-write" => o.write = false,
+            "--threads" => {
+                let v = it.next().ok_or("`--threads` needs a list, e.g. 1,2")?;
+                o.threads = v
+                    .split(',')
+                    .map(|t| match t.parse::<usize>() {
+                        Ok(n) if n >= 1 => Ok(n),
+                        _ => Err(format!(
+                            "invalid `--threads` = {v:?}: must be a list of integers >= 1"
+                        )),
+                    })
+                    .collect::<Result<_, _>>()?;
+            }
+            "--scenes" => {
+                let v = it.next().ok_or("`--scenes` needs a list, e.g. a,c")?;
+                o.scenes = v.split(',').map(Scene::parse).collect::<Result<_, _>>()?;
+            }
+            other => return Err(format!("unknown option {other:?}")),
+        }
+    }
+    Ok(o)
+}
+
+/// Runs `bench-one` in a child process and reads its JSON line.
+fn measure(scene: Scene, threads: usize, quick: bool) -> Result<Measurement, String> {
+    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
+    let mut cmd = Command::new(exe);
+    cmd.arg("bench-one")
+        .arg(scene.key())
+        .arg(threads.to_string());
+    if quick {
+        cmd.arg("--quick");
+    }
+    let out = cmd.output().map_err(|e| e.to_string())?;
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    if !out.status.success() {
+        return Err(format!(
+            "scene {} at {threads} thread(s) failed: {}",
+            scene.key(),
+            String::from_utf8_lossy(&out.stderr).trim()
+        ));
+    }
+    let line = stdout.lines().last().ok_or("bench-one printed nothing")?;
+    serde_json::from_str(line).map_err(|e| format!("bench-one output {line:?}: {e}"))
+}
+
+fn bench(args: &[String]) -> Result<(), String> {
+    let o = parse(args)?;
+    let mut rows = Vec::new();
+    for &scene in &o.scenes {
+        for &t in &o.threads {
+            eprintln!(
+                "bench: scene {} ({}) at {t} thread(s)…",
+                scene.key(),
+                scene.title(o.quick)
+            );
+            let m = measure(scene, t, o.quick)?;
+            eprintln!(
+                "  {:.1} ns/particle-step ({} bodies × {} steps in {:.2} s)",
+                m.ns_per_particle_step(m.wall),
+                m.bodies,
+                m.steps,
+                m.wall
+            );
+            rows.push(m);
+        }
+    }
+    let mut report = table(&rows, &o);
+    if o.vs_lammps {
+        report.push_str(&lammps::compare(o.quick)?);
+    }
+    println!("{report}");
+    if o.write && !o.quick {
+        write_section(Path::new("BENCHMARKS.md"), &report)?;
+        eprintln!("bench: BENCHMARKS.md updated");
+    }
+    Ok(())
+}
+
+fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|s| s.trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    format!("{cores}-core VM, {cpu}")
+}
+
+fn date() -> String {
+    Command::new("date")
+        .arg("-u")
+        .arg("+%Y-%m-%d %H:%M UTC")
+        .output()
+        .ok()
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .unwrap_or_else(|| "unknown date".into())
+}
+
+fn table(rows: &[Measurement], o: &Options) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let _ = writeln!(s, "- **Date:** {}", date());
+    let _ = writeln!(s, "- **Machine:** {}", machine());
+    let _ = writeln!(
+        s,
+        "- **Command:** `cargo xtask bench{}`",
+        if o.quick { " --quick" } else { "" }
+    );
+    let _ = writeln!(
+        s,
+        "- Each scene ran in a fresh process. ns/particle-step = wall time of the run / (bodies × steps); the split is the engine's own phase timers (`dem_core::PhaseTimes`), \"other\" is the rest of the run (setup, recording the intruder, stop rule). Peak memory is the process's peak resident set (`VmHWM`, including the loaded bed and its copy) per body.\n"
+    );
+    let _ = writeln!(
+        s,
+        "| scene | bodies | steps | threads | ns / particle-step | neighbour | pair | gather | drift | other | 2-thread speed-up | rebuilds | listed pairs / body | peak memory / body |"
+    );
+    let _ = writeln!(
+        s,
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+    );
+    for (k, r) in rows.iter().enumerate() {
+        let ns = |x: f64| r.ns_per_particle_step(x);
+        let other = (r.wall - r.neighbor - r.pair - r.gather - r.drift).max(0.0);
+        let speedup = if r.threads > 1 {
+            rows[..k]
+                .iter()
+                .rev()
+                .find(|b| b.scene == r.scene && b.threads == 1)
+                .map(|b| format!("{:.2}", b.wall / r.wall))
+                .unwrap_or_default()
+        } else {
+            String::new()
+        };
+        let mem = r
+            .peak_rss
+            .map(|b| format!("{:.0} B", b as f64 / r.bodies as f64))
+            .unwrap_or_else(|| "n/a".into());
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {} | {:.2} | {} |",
+            r.scene,
+            r.bodies,
+            r.steps,
+            r.threads,
+            ns(r.wall),
+            ns(r.neighbor),
+            ns(r.pair),
+            ns(r.gather),
+            ns(r.drift),
+            ns(other),
+            speedup,
+            r.rebuilds,
+            r.listed_pairs as f64 / r.bodies as f64,
+            mem
+        );
+    }
+    s
+}
+
+const BEGIN: &str = "<!-- cargo xtask bench: begin -->";
+const END: &str = "<!-- cargo xtask bench: end -->";
+
+/// Replaces the marked section of `path` (or appends it), atomically.
+fn write_section(path: &Path, report: &str) -> Result<(), String> {
+    let old = std::fs::read_to_string(path).unwrap_or_default();
+    let section = format!("{BEGIN}\n## Standard scenes (`cargo xtask bench`)\n\n{report}\n{END}");
+    let new = match (old.find(BEGIN), old.find(END)) {
+        (Some(a), Some(b)) if b > a => format!("{}{}{}", &old[..a], section, &old[b + END.len()..]),
+        _ => format!("{}\n{section}\n", old.trim_end()),
+    };
+    dem_core::io::write_atomic(path, new.as_bytes()).map_err(|e| e.to_string())
+}
+
+/// Peak resident set of this process, from `/proc/self/status` (Linux).
+fn peak_rss() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+fn bench_one(args: &[String]) -> Result<(), String> {
+    let scene = Scene::parse(args.first().ok_or("bench-one needs a scene")?)?;
+    let threads: usize = args
+        .get(1)
+        .and_then(|t| t.parse().ok())
+        .ok_or("bench-one needs a thread count")?;
+    let quick = args.iter().any(|a| a == "--quick");
+    let mut m = scene.run(threads, quick)?;
+    m.peak_rss = peak_rss();
+    println!("{}", serde_json::to_string(&m).map_err(|e| e.to_string())?);
+    Ok(())
+}

@@ -1,0 +1,202 @@
+//! The standard benchmark scenes.
+
+use bed_prep::{BedCache, BedError, BedSpec, Progress, settle};
+use contact_laws::{Dim2, Dim3, LawSpec, Space};
+use dem_core::Parallelism;
+use intruder::{ImpactSpec, run_impact};
+
+use crate::Measurement;
+
+/// A standard scene.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Scene {
+    /// (a) 2D Fig. 3a impact, Hookean, μ = 0.
+    Impact2d,
+    /// (b) the same with μ = 0.5, α = 1.5.
+    Impact2dFrictional,
+    /// (c) 3D Hertz impact, μ = 0.5, D = 10 d.
+    Impact3d,
+    /// (d) settling of the 3D bed.
+    Settle3d,
+}
+
+impl Scene {
+    pub const ALL: [Scene; 4] = [
+        Scene::Impact2d,
+        Scene::Impact2dFrictional,
+        Scene::Impact3d,
+        Scene::Settle3d,
+    ];
+
+    pub fn key(self) -> &'static str {
+        match self {
+            Scene::Impact2d => "a",
+            Scene::Impact2dFrictional => "b",
+            Scene::Impact3d => "c",
+            Scene::Settle3d => "d",
+        }
+    }
+
+    pub fn parse(s: &str) -> Result<Scene, String> {
+        Scene::ALL
+            .into_iter()
+            .find(|x| x.key() == s)
+            .ok_or_else(|| format!("unknown scene {s:?}: must be one of a, b, c, d"))
+    }
+
+    pub fn title(self, quick: bool) -> String {
+        let (n2, n3) = sizes(quick);
+        match self {
+            Scene::Impact2d => format!("(a) 2D {n2}-disk impact, Hookean, μ = 0, v0/v_b = 0.1"),
+            Scene::Impact2dFrictional => {
+                format!("(b) 2D {n2}-disk impact, α = 1.5, μ = 0.5, v0/v_b = 0.1")
+            }
+            Scene::Impact3d => {
+                format!("(c) 3D {n3}-sphere Hertz impact, μ = 0.5, D = 10 d, v0/v_b = 0.1")
+            }
+            Scene::Settle3d => format!("(d) 3D {n3}-sphere bed settling (first steps)"),
+        }
+    }
+
+    /// Steps each run times.
+    pub fn steps(self, quick: bool) -> u64 {
+        match (self, quick) {
+            (Scene::Impact2d | Scene::Impact2dFrictional, false) => 20_000,
+            (Scene::Impact3d, false) => 2_000,
+            (Scene::Settle3d, false) => 4_000,
+            (Scene::Settle3d, true) => 2_000,
+            (_, true) => 300,
+        }
+    }
+
+    pub fn run(self, threads: usize, quick: bool) -> Result<Measurement, String> {
+        let par = Parallelism::Threads(threads);
+        let steps = self.steps(quick);
+        match self {
+            Scene::Settle3d => {
+                let (_, n3) = sizes(quick);
+                let mut spec = BedSpec::paper_3d(n3);
+                spec.protocol.max_steps = steps;
+                let mut last: Option<Progress> = None;
+                let start = std::time::Instant::now();
+                let made = settle::<Dim3>(&spec, par, |p| last = Some(*p));
+                let wall = start.elapsed().as_secs_f64();
+                match made {
+                    Err(BedError::NotSettled { .. }) | Ok(_) => {}
+                    Err(e) => return Err(e.to_string()),
+                }
+                let p = last.ok_or("the settling protocol reported no progress")?;
+                // The timers cover the steps up to the last report; scale
+                // the wall time to the same steps.
+                let e = p.engine;
+                Ok(Measurement {
+                    scene: self.title(quick),
+                    threads,
+                    bodies: n3,
+                    steps: e.steps,
+                    rebuilds: e.rebuilds,
+                    listed_pairs: e.listed_pairs,
+                    wall: wall * e.steps as f64 / steps.max(1) as f64,
+                    neighbor: e.times.neighbor.as_secs_f64(),
+                    pair: e.times.pair.as_secs_f64(),
+                    gather: e.times.gather.as_secs_f64(),
+                    drift: e.times.drift.as_secs_f64(),
+                    dt: 0.0,
+                    peak_rss: None,
+                    f_max_raw: None,
+                    t_max_raw: None,
+                })
+            }
+            _ => {
+                let spec = impact_scene(self, quick);
+                if spec.bed.dimension == 2 {
+                    impact::<Dim2>(self, &spec, par, quick)
+                } else {
+                    impact::<Dim3>(self, &spec, par, quick)
+                }
+            }
+        }
+    }
+}
+
+/// Bed sizes: (2D, 3D).
+fn sizes(quick: bool) -> (usize, usize) {
+    if quick {
+        (500, 2500)
+    } else {
+        (10_000, 100_000)
+    }
+}
+
+/// The impact scene of (a), (b) or (c), capped at the scene's steps.
+pub fn impact_scene(scene: Scene, quick: bool) -> ImpactSpec {
+    let (n2, n3) = sizes(quick);
+    let mut spec = ImpactSpec::paper_fig3a(n2, 0.1);
+    match scene {
+        Scene::Impact2dFrictional => {
+            let m = <Dim2 as Space>::ball_measure(1.0);
+            spec.bed.law =
+                LawSpec::from_restitution::<Dim2>(785.0, 1.5, 0.5, 0.5, 1.0, 0.5 * m, 1.0)
+                    .expect("valid constants");
+        }
+        Scene::Impact3d => {
+            spec.bed = BedSpec::paper_3d(n3);
+            if quick {
+                // Wide enough for the D = 10 intruder (and its neighbour
+                // reach) across the periodic sides; ~8 d deep.
+                spec.bed.width = 24.0;
+                spec.bed.depth = 24.0;
+            }
+            spec.intruder.diameter = 10.0;
+            spec.intruder.density = 4.0;
+            spec.intruder.lateral = vec![0.5, 0.5];
+        }
+        _ => {}
+    }
+    spec.intruder.speed = 0.1 * spec.vb();
+    spec.stop.max_steps = Some(scene.steps(quick));
+    spec
+}
+
+fn impact<S: Space>(
+    scene: Scene,
+    spec: &ImpactSpec,
+    par: Parallelism,
+    quick: bool,
+) -> Result<Measurement, String> {
+    let cache = BedCache::default_location();
+    if !cache.path(&spec.bed).exists() {
+        eprintln!(
+            "bench: settling the bed of scene {} first (cached in {})",
+            scene.key(),
+            cache.path(&spec.bed).display()
+        );
+    }
+    let (bed, _) = cache
+        .get_or_make::<S>(&spec.bed, par, |_| {})
+        .map_err(|e| e.to_string())?;
+    let start = std::time::Instant::now();
+    let rec = run_impact(spec, &bed, par).map_err(|e| e.to_string())?;
+    let wall = start.elapsed().as_secs_f64();
+    let e = rec.engine;
+    Ok(Measurement {
+        scene: scene.title(quick),
+        threads: match par {
+            Parallelism::Threads(n) => n,
+            _ => 1,
+        },
+        bodies: rec.bodies,
+        steps: e.steps,
+        rebuilds: e.rebuilds,
+        listed_pairs: e.listed_pairs,
+        wall,
+        neighbor: e.times.neighbor.as_secs_f64(),
+        pair: e.times.pair.as_secs_f64(),
+        gather: e.times.gather.as_secs_f64(),
+        drift: e.times.drift.as_secs_f64(),
+        dt: rec.dt,
+        peak_rss: None,
+        f_max_raw: rec.peak.map(|p| p.f_max_raw),
+        t_max_raw: rec.peak.map(|p| p.t_max_raw),
+    })
+}
