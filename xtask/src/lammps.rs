@@ -196,11 +196,11 @@ atom_style sphere
 dimension 3
 boundary p p fm
 atom_modify map array
+neighbor {skin} multi
 comm_modify mode multi vel yes
 read_data bed.data
 pair_style gran/hertz/history {kn} {kt} {gn} {gt} {mu} 1
 pair_coeff * *
-neighbor {skin} multi
 neigh_modify delay 0 every 1 check yes
 fix integrate all nve/sphere
 fix weight all gravity {g} vector 0 0 -1
