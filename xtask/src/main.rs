@@ -1,6 +1,6 @@
 //! Project tasks.
 //!
-//! `cargo xtask bench [--quick] [--threads 1,2] [--vs-lammps] [--no-write]`
+//! `cargo xtask bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--vs-lammps] [--no-scaling] [--no-write]`
 //! runs the standard benchmark scenes, each in a fresh process (so peak
 //! memory is per scene), at each thread count, and prints ns per
 //! particle-step with the split neighbour / pair / gather / drift / other
@@ -67,7 +67,7 @@ fn main() -> ExitCode {
         Some("bench") => bench(&args[1..]),
         Some("bench-one") => bench_one(&args[1..]),
         _ => Err(
-            "usage: cargo xtask bench [--quick] [--threads 1,2] [--vs-lammps] [--no-write]".into(),
+            "usage: cargo xtask bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--vs-lammps] [--no-scaling] [--no-write]".into(),
         ),
     };
     match result {
@@ -83,6 +83,7 @@ struct Options {
     quick: bool,
     threads: Vec<usize>,
     vs_lammps: bool,
+    scaling: bool,
     write: bool,
     scenes: Vec<Scene>,
 }
@@ -92,6 +93,7 @@ fn parse(args: &[String]) -> Result<Options, String> {
         quick: false,
         threads: vec![1, 2],
         vs_lammps: false,
+        scaling: true,
         write: true,
         scenes: Scene::ALL.to_vec(),
     };
@@ -101,6 +103,7 @@ fn parse(args: &[String]) -> Result<Options, String> {
             "--quick" => o.quick = true,
             "--vs-lammps" => o.vs_lammps = true,
             "--no-write" => o.write = false,
+            "--no-scaling" => o.scaling = false,
             "--threads" => {
                 let v = it.next().ok_or("`--threads` needs a list, e.g. 1,2")?;
                 o.threads = v
@@ -125,11 +128,13 @@ fn parse(args: &[String]) -> Result<Options, String> {
 
 /// Runs `bench-one` in a child process and reads its JSON line.
 fn measure(scene: Scene, threads: usize, quick: bool) -> Result<Measurement, String> {
+    measure_named(scene.key(), threads, quick)
+}
+
+fn measure_named(scene: &str, threads: usize, quick: bool) -> Result<Measurement, String> {
     let exe = std::env::current_exe().map_err(|e| e.to_string())?;
     let mut cmd = Command::new(exe);
-    cmd.arg("bench-one")
-        .arg(scene.key())
-        .arg(threads.to_string());
+    cmd.arg("bench-one").arg(scene).arg(threads.to_string());
     if quick {
         cmd.arg("--quick");
     }
@@ -137,8 +142,7 @@ fn measure(scene: Scene, threads: usize, quick: bool) -> Result<Measurement, Str
     let stdout = String::from_utf8_lossy(&out.stdout);
     if !out.status.success() {
         return Err(format!(
-            "scene {} at {threads} thread(s) failed: {}",
-            scene.key(),
+            "scene {scene} at {threads} thread(s) failed: {}",
             String::from_utf8_lossy(&out.stderr).trim()
         ));
     }
@@ -168,6 +172,24 @@ fn bench(args: &[String]) -> Result<(), String> {
         }
     }
     let mut report = table(&rows, &o);
+    if o.scaling {
+        let sizes: &[usize] = if o.quick {
+            &[1_000, 10_000]
+        } else {
+            &scenes::SCALING_SIZES
+        };
+        let mut srows = Vec::new();
+        for &n in sizes {
+            for &t in &o.threads {
+                eprintln!("bench: scaling, {n} spheres at {t} thread(s)…");
+                srows.push(measure_named(&format!("lattice:{n}"), t, o.quick)?);
+            }
+        }
+        report.push_str(
+            "\n### Cost against size (3D, O(N) check)\n\nA cubic lattice of unit spheres at spacing 0.998 d (6 touching neighbours each), periodic sides, floor, gravity, Hertz μ = 0.5 (see `xtask/src/scenes.rs`).\n\n",
+        );
+        report.push_str(&table_rows(&srows));
+    }
     if o.vs_lammps {
         report.push_str(&lammps::compare(o.quick)?);
     }
@@ -217,6 +239,13 @@ fn table(rows: &[Measurement], o: &Options) -> String {
         s,
         "- Each scene ran in a fresh process. ns/particle-step = wall time of the run / (bodies × steps); the split is the engine's own phase timers (`dem_core::PhaseTimes`), \"other\" is the rest of the run (setup, recording the intruder, stop rule). Peak memory is the process's peak resident set (`VmHWM`, including the loaded bed and its copy) per body.\n"
     );
+    s.push_str(&table_rows(rows));
+    s
+}
+
+fn table_rows(rows: &[Measurement]) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
     let _ = writeln!(
         s,
         "| scene | bodies | steps | threads | ns / particle-step | neighbour | pair | gather | drift | other | 2-thread speed-up | rebuilds | listed pairs / body | peak memory / body |"
@@ -287,13 +316,16 @@ fn peak_rss() -> Option<u64> {
 }
 
 fn bench_one(args: &[String]) -> Result<(), String> {
-    let scene = Scene::parse(args.first().ok_or("bench-one needs a scene")?)?;
+    let name = args.first().ok_or("bench-one needs a scene")?;
     let threads: usize = args
         .get(1)
         .and_then(|t| t.parse().ok())
         .ok_or("bench-one needs a thread count")?;
     let quick = args.iter().any(|a| a == "--quick");
-    let mut m = scene.run(threads, quick)?;
+    let mut m = match name.strip_prefix("lattice:") {
+        Some(n) => scenes::run_lattice(n.parse().map_err(|_| "bad lattice size")?, threads)?,
+        None => Scene::parse(name)?.run(threads, quick)?,
+    };
     m.peak_rss = peak_rss();
     println!("{}", serde_json::to_string(&m).map_err(|e| e.to_string())?);
     Ok(())

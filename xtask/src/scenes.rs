@@ -200,3 +200,100 @@ fn impact<S: Space>(
         t_max_raw: rec.peak.map(|p| p.t_max_raw),
     })
 }
+
+/// Bodies in the O(N) scaling scenes (3D cubic lattices).
+pub const SCALING_SIZES: [usize; 4] = [1_000, 10_000, 100_000, 1_000_000];
+
+/// Steps each scaling run times.
+pub fn scaling_steps(n: usize) -> u64 {
+    if n >= 1_000_000 { 100 } else { 300 }
+}
+
+/// Cost per particle-step against size: a 3D cubic lattice of about `n`
+/// unit spheres (twice as wide as deep, periodic sides, floor, gravity), at
+/// spacing 0.998 d so every face neighbour touches (6 contacts per grain,
+/// close to a settled bed's 5.4), under the scene-(c) Hertz law (μ = 0.5).
+/// A lattice, not a settled bed: a million-grain bed cannot be settled on
+/// this machine, and the cost per contact is what is being compared.
+pub fn run_lattice(n: usize, threads: usize) -> Result<Measurement, String> {
+    use contact_laws::{Contact, CundallStrack, Hertzian, Viscous};
+    use dem_core::{Config, Domain, Particles, Simulation};
+    let law = BedSpec::paper_3d(1000).law;
+    let contact = Contact::new(
+        Hertzian {
+            modulus: law.modulus,
+        },
+        Viscous {
+            gamma_n: law.gamma_n,
+        },
+        CundallStrack {
+            mu: law.mu,
+            stiffness_ratio: law.stiffness_ratio,
+            gamma_t: law.gamma_t,
+        },
+    );
+    // per_row² × rows ≈ n with rows ≈ per_row / 2.
+    let per_row = ((2 * n) as f64).cbrt().round() as usize;
+    let rows = (n as f64 / (per_row * per_row) as f64).round().max(1.0) as usize;
+    let spacing = 0.998;
+    let mut p = Particles::<Dim3>::new();
+    let mass = <Dim3 as Space>::ball_measure(1.0);
+    let mut seed = 7u64;
+    let mut jitter = move || {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        1e-4 * ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5)
+    };
+    for c in 0..rows {
+        for b in 0..per_row {
+            for a in 0..per_row {
+                let x = contact_laws::Vec3::new(
+                    (a as f64 + 0.5) * spacing + jitter(),
+                    (b as f64 + 0.5) * spacing + jitter(),
+                    0.5 * spacing + c as f64 * spacing + jitter(),
+                );
+                p.push(x, contact_laws::Vec3::zeros(), 0.5, mass)
+                    .map_err(|e| e.to_string())?;
+            }
+        }
+    }
+    let bodies = p.len();
+    let width = per_row as f64 * spacing;
+    let domain = Domain::container(
+        contact_laws::Vec3::zeros(),
+        contact_laws::Vec3::new(width, width, rows as f64 * spacing + 10.0),
+        true,
+    )
+    .map_err(|e| e.to_string())?;
+    let t_c = bed_prep::contact_time::<Dim3>(&law, 1.0, mass, 1.0);
+    let dt = t_c / 50.0;
+    let cfg = Config::<Dim3>::new(dt)
+        .with_gravity(contact_laws::Vec3::new(0.0, 0.0, -1.0))
+        .with_skin(0.1)
+        .with_parallelism(Parallelism::Threads(threads));
+    let steps = scaling_steps(n);
+    let start = std::time::Instant::now();
+    let mut sim = Simulation::new(p, contact, domain, cfg).map_err(|e| e.to_string())?;
+    sim.run(steps, |_| std::ops::ControlFlow::Continue(()))
+        .map_err(|e| e.to_string())?;
+    let wall = start.elapsed().as_secs_f64();
+    let e = sim.stats();
+    Ok(Measurement {
+        scene: format!("3D cubic lattice, {bodies} spheres, Hertz μ = 0.5"),
+        threads,
+        bodies,
+        steps: e.steps,
+        rebuilds: e.rebuilds,
+        listed_pairs: e.listed_pairs,
+        wall,
+        neighbor: e.times.neighbor.as_secs_f64(),
+        pair: e.times.pair.as_secs_f64(),
+        gather: e.times.gather.as_secs_f64(),
+        drift: e.times.drift.as_secs_f64(),
+        dt,
+        peak_rss: None,
+        f_max_raw: None,
+        t_max_raw: None,
+    })
+}
