@@ -176,6 +176,20 @@ fn positive(field: &'static str, v: f64) -> Result<(), BedError> {
     }
 }
 
+/// A law parameter error, named by its path in a bed specification.
+fn law_error(e: &contact_laws::ParameterError) -> BedError {
+    let field = match e.field {
+        "modulus" => "law.modulus",
+        "alpha" => "law.alpha",
+        "gamma_n" => "law.gamma_n",
+        "mu" => "law.mu",
+        "stiffness_ratio" => "law.stiffness_ratio",
+        "gamma_t" => "law.gamma_t",
+        _ => "law",
+    };
+    invalid(field, e.value, e.allowed)
+}
+
 impl BedSpec {
     /// The paper's 2D bed: `n` bidisperse disks (d = 1, 1.4), σ_g = 1,
     /// K = 785, frictionless Hookean, e_n = 0.5 for two small grains,
@@ -263,7 +277,7 @@ impl BedSpec {
         }
         positive("density", self.density)?;
         positive("gravity", self.gravity)?;
-        self.law.validate()?;
+        self.law.validate().map_err(|e| law_error(&e))?;
         match &self.sizes {
             SizeDistribution::Bidisperse {
                 diameter,

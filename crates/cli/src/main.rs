@@ -2,6 +2,7 @@
 //! A thin layer over `bed-prep`, `intruder` and `scaling-fit`.
 
 mod output;
+mod scene_file;
 mod suggest;
 mod sweep;
 
@@ -94,9 +95,9 @@ fn read_scene(path: Option<&Path>) -> Result<ImpactSpec, String> {
         return Ok(default_scene());
     };
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let spec: ImpactSpec = toml::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    let spec: ImpactSpec = scene_file::parse(&text, path)?;
     spec.validate()
-        .map_err(|e| format!("{}: {e}", path.display()))?;
+        .map_err(|e| scene_file::scene_error(&text, path, "", &e))?;
     Ok(spec)
 }
 

@@ -269,8 +269,21 @@ pub fn run(
     par: Parallelism,
 ) -> Result<(), String> {
     let text = std::fs::read_to_string(spec).map_err(|e| format!("{}: {e}", spec.display()))?;
-    let file: SweepFile = toml::from_str(&text).map_err(|e| format!("{}: {e}", spec.display()))?;
-    let all = scenes(&file).map_err(|e| format!("{}: {e}", spec.display()))?;
+    let file: SweepFile = crate::scene_file::parse(&text, spec)?;
+    if let Some(base) = &file.base {
+        base.validate()
+            .map_err(|e| crate::scene_file::scene_error(&text, spec, "base", &e))?;
+    }
+    let all = scenes(&file).map_err(|e| {
+        // Point at the sweep field the message names, if any.
+        let field = ["speed_ratio", "vary"]
+            .into_iter()
+            .find(|f| e.contains(&format!("`{f}")));
+        match field {
+            Some(f) => crate::scene_file::at_field(&text, spec, f, &e),
+            None => format!("{}: {e}", spec.display()),
+        }
+    })?;
     let (k, n) = parse_shard(shard)?;
     if jobs == 0 {
         return Err("invalid `--jobs` = 0: must be >= 1".into());

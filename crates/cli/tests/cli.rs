@@ -118,6 +118,56 @@ fn bad_input_gives_one_clear_line_and_a_failure_code() {
         .unwrap();
     assert!(!out.status.success());
     assert!(text(&out).contains("gapp"), "{}", text(&out));
+    assert!(
+        text(&out).contains("(did you mean `gap`?)"),
+        "{}",
+        text(&out)
+    );
+    // Each range rule: one line naming the field, its value and range, at
+    // the TOML line that sets it.
+    let cases = [
+        ("grains = 10000", "grains = 0", "bed.grains"),
+        ("width = 114.0", "width = -1.0", "bed.width"),
+        ("gravity = 0.1", "gravity = 0.0", "bed.gravity"),
+        ("density = 1.0", "density = -1.0", "bed.density"),
+        ("modulus = 785.0", "modulus = 0.0", "bed.law.modulus"),
+        ("alpha = 1.0", "alpha = -1.0", "bed.law.alpha"),
+        ("mu = 0.0", "mu = -0.5", "bed.law.mu"),
+        ("ratio = 1.4", "ratio = 0.5", "bed.sizes.ratio"),
+        (
+            "kinetic_threshold = 0.00000001",
+            "kinetic_threshold = 0.0",
+            "bed.protocol.kinetic_threshold",
+        ),
+        ("density = 4.0", "density = 0.0", "intruder.density"),
+        ("gap = 0.01", "gap = -1.0", "intruder.gap"),
+        (
+            "dt_fraction = 0.02\nmax",
+            "dt_fraction = 0.5\nmax",
+            "dt_fraction",
+        ),
+        ("max_overlap = 0.5", "max_overlap = 3.0", "max_overlap"),
+        ("hold_factor = 2.0", "hold_factor = 0.0", "stop.hold_factor"),
+    ];
+    for (from, to, field) in cases {
+        assert!(good.contains(from), "{from}");
+        let bad = good.replacen(from, to, 1);
+        let line = bad[..bad.find(to).unwrap()].matches('\n').count() + 1;
+        std::fs::write(&path, &bad).unwrap();
+        let out = bin()
+            .args(["impact", "--scene", path.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let t = text(&out);
+        assert!(!out.status.success(), "{field}: {t}");
+        assert_eq!(t.trim().lines().count(), 1, "{t}");
+        assert!(t.contains(&format!("`{field}`")), "{field}: {t}");
+        assert!(
+            t.contains(&format!("bad.toml:{line}:")),
+            "{field} at line {line}: {t}"
+        );
+        assert!(t.contains("must be"), "{t}");
+    }
     std::fs::write(&path, good.replace("diameter = 7.0", "diameter = -7.0")).unwrap();
     let out = bin()
         .args(["impact", "--scene", path.to_str().unwrap()])

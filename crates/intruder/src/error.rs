@@ -6,8 +6,9 @@ pub enum ImpactError {
     /// A scene field outside its allowed range.
     #[error("invalid scene parameter `{field}` = {value}: must be {allowed}")]
     InvalidParameter {
-        /// The field, as written in a scene file.
-        field: &'static str,
+        /// The field's dotted path in a scene file (`intruder.speed`,
+        /// `bed.law.modulus`, …).
+        field: String,
         /// The value given.
         value: String,
         /// The allowed range.
@@ -30,7 +31,7 @@ pub(crate) fn invalid(
     allowed: &'static str,
 ) -> ImpactError {
     ImpactError::InvalidParameter {
-        field,
+        field: field.to_string(),
         value: value.to_string(),
         allowed,
     }

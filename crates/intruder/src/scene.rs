@@ -155,7 +155,18 @@ impl ImpactSpec {
 
     /// Checks every field.
     pub fn validate(&self) -> Result<(), ImpactError> {
-        self.bed.validate()?;
+        self.bed.validate().map_err(|e| match e {
+            bed_prep::BedError::InvalidParameter {
+                field,
+                value,
+                allowed,
+            } => ImpactError::InvalidParameter {
+                field: format!("bed.{field}"),
+                value,
+                allowed,
+            },
+            other => other.into(),
+        })?;
         let i = &self.intruder;
         positive("intruder.diameter", i.diameter)?;
         positive("intruder.density", i.density)?;
