@@ -118,7 +118,7 @@ fn progress_line(p: &bed_prep::Progress) {
     }
 }
 
-fn bed_for<S: Space>(spec: &BedSpec, par: Parallelism) -> Result<Bed<S>, String> {
+fn bed_for<S: Space>(spec: &BedSpec, par: Parallelism) -> Result<Bed<S>, bed_prep::BedError> {
     let cache = BedCache::default_location();
     let path = cache.path(spec);
     if !path.exists() {
@@ -129,16 +129,14 @@ fn bed_for<S: Space>(spec: &BedSpec, par: Parallelism) -> Result<Bed<S>, String>
         );
     }
     let start = Instant::now();
-    let (bed, cached) = cache
-        .get_or_make::<S>(spec, par, progress_line)
-        .map_err(|e| e.to_string())?;
+    let (bed, cached) = cache.get_or_make::<S>(spec, par, progress_line)?;
     if !cached {
         eprintln!("bed made in {:.1} s", start.elapsed().as_secs_f64());
     }
     Ok(bed)
 }
 
-fn run_one(spec: &ImpactSpec, par: Parallelism) -> Result<ImpactRecord, String> {
+fn run_one(spec: &ImpactSpec, par: Parallelism) -> Result<ImpactRecord, intruder::ImpactError> {
     run_with(spec, par, None)
 }
 
@@ -146,13 +144,13 @@ fn run_with(
     spec: &ImpactSpec,
     par: Parallelism,
     snaps: Option<intruder::Snapshots<'_>>,
-) -> Result<ImpactRecord, String> {
+) -> Result<ImpactRecord, intruder::ImpactError> {
     if spec.bed.dimension == 2 {
         let bed = bed_for::<Dim2>(&spec.bed, par)?;
-        intruder::run_impact_with(spec, &bed, par, snaps).map_err(|e| e.to_string())
+        intruder::run_impact_with(spec, &bed, par, snaps)
     } else {
         let bed = bed_for::<Dim3>(&spec.bed, par)?;
-        intruder::run_impact_with(spec, &bed, par, snaps).map_err(|e| e.to_string())
+        intruder::run_impact_with(spec, &bed, par, snaps)
     }
 }
 
@@ -199,13 +197,13 @@ fn run(cli: Cli) -> Result<(), String> {
                 );
             };
             if spec.bed.dimension == 2 {
-                let bed = bed_for::<Dim2>(&spec.bed, par)?;
+                let bed = bed_for::<Dim2>(&spec.bed, par).map_err(|e| e.to_string())?;
                 report(&bed.metrics, bed.particles.len());
                 if let Some(path) = lammps {
                     output::write_lammps(&bed, &path)?;
                 }
             } else {
-                let bed = bed_for::<Dim3>(&spec.bed, par)?;
+                let bed = bed_for::<Dim3>(&spec.bed, par).map_err(|e| e.to_string())?;
                 report(&bed.metrics, bed.particles.len());
                 if let Some(path) = lammps {
                     output::write_lammps(&bed, &path)?;
@@ -244,11 +242,26 @@ fn run(cli: Cli) -> Result<(), String> {
                 dir: &out,
             });
             let start = Instant::now();
-            let rec = run_with(&spec, par, snaps)?;
-            let secs = start.elapsed().as_secs_f64();
-            output::print_summary(&rec, secs);
-            output::write_impact(&rec, &out)?;
-            Ok(())
+            match run_with(&spec, par, snaps) {
+                Ok(rec) => {
+                    output::print_summary(&rec, start.elapsed().as_secs_f64());
+                    output::write_impact(&rec, &out)?;
+                    Ok(())
+                }
+                // Keep what was recorded, marked incomplete, then fail.
+                Err(intruder::ImpactError::Unstable {
+                    diagnostic,
+                    partial,
+                }) => {
+                    output::write_impact(&partial, &out)?;
+                    Err(format!(
+                        "run unstable: {diagnostic}; the {} steps before it are in {}, marked incomplete",
+                        partial.samples.len(),
+                        out.display()
+                    ))
+                }
+                Err(e) => Err(e.to_string()),
+            }
         }
         Command::Sweep {
             spec,

@@ -60,6 +60,10 @@ pub struct Summary {
     pub wall_seconds: f64,
     /// The scene.
     pub scene: ImpactSpec,
+    /// `Some(diagnostic)` if the run stopped on an instability (the numbers
+    /// are those of the part recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub incomplete: Option<String>,
 }
 
 /// The summary of a record (`None` if the intruder never touched).
@@ -92,6 +96,7 @@ pub fn summary(rec: &ImpactRecord, secs: f64) -> Option<Summary> {
         dt: rec.dt,
         wall_seconds: secs,
         scene: s.clone(),
+        incomplete: rec.incomplete.clone(),
     })
 }
 
@@ -147,6 +152,9 @@ pub fn write_impact(rec: &ImpactRecord, out: &Path) -> Result<(), String> {
         rec.spec.bed.seed, rec.dt
     );
     let _ = writeln!(csv, "# scene={scene}");
+    if let Some(why) = &rec.incomplete {
+        let _ = writeln!(csv, "# INCOMPLETE: {why}");
+    }
     let _ = writeln!(
         csv,
         "time,force,force_x,force_y,height,velocity,acceleration,contacts"

@@ -350,10 +350,25 @@ pub fn run(
                                 &what,
                             );
                         }
-                        Err(e) => failures
-                            .lock()
-                            .expect("lock")
-                            .push(format!("v0/v_b = {}: {e}", s.intruder.speed / s.vb())),
+                        Err(e) => {
+                            // An unstable run keeps its partial summary
+                            // beside the finished ones, under a name that
+                            // is never read as finished.
+                            if let intruder::ImpactError::Unstable { partial, .. } = &e
+                                && let Some(sum) = summary(partial, t.elapsed().as_secs_f64())
+                            {
+                                let json =
+                                    serde_json::to_vec_pretty(&sum).expect("summaries encode");
+                                let _ = write_atomic(
+                                    &runs.join(format!("{}.incomplete.json", sum.scene_hash)),
+                                    &json,
+                                );
+                            }
+                            failures
+                                .lock()
+                                .expect("lock")
+                                .push(format!("v0/v_b = {}: {e}", s.intruder.speed / s.vb()))
+                        }
                     }
                 }
             });
@@ -408,7 +423,11 @@ fn load_run(runs: &Path, spec: &ImpactSpec) -> Option<Summary> {
     let hash = scene_hash(spec);
     let bytes = std::fs::read(runs.join(format!("{hash}.json"))).ok()?;
     let s: Summary = serde_json::from_slice(&bytes).ok()?;
-    (s.scene_hash == hash && s.code_version == CODE_VERSION && &s.scene == spec).then_some(s)
+    (s.scene_hash == hash
+        && s.code_version == CODE_VERSION
+        && &s.scene == spec
+        && s.incomplete.is_none())
+    .then_some(s)
 }
 
 const HEADER: &str = "series,scene_hash,code_version,seed,dimension,speed_ratio,v0,diameter,modulus,density,intruder_density,mu,alpha,gravity,weight,force_unit,time_unit,f_max_smooth,t_max_smooth,f_max_raw,t_max_raw,smoothing,window,stop,steps,dt";

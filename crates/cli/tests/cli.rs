@@ -86,6 +86,39 @@ fn impact_runs_and_writes_its_outputs() {
     ] {
         assert!(summary.get(key).is_some(), "summary lacks {key}");
     }
+    assert!(summary.get("incomplete").is_none());
+
+    // An overlap limit of 2 % of a diameter at v0/v_b = 0.5 is crossed in
+    // the first collisions: the run stops with a diagnostic, keeps its
+    // samples on disk marked incomplete, and exits non-zero.
+    let text_scene = std::fs::read_to_string(&scene)
+        .unwrap()
+        .replace("max_overlap = 0.5", "max_overlap = 0.02");
+    let unstable = dir.join("unstable.toml");
+    std::fs::write(&unstable, text_scene).unwrap();
+    let out = bin()
+        .args([
+            "impact",
+            "--scene",
+            unstable.to_str().unwrap(),
+            "--speed-ratio",
+            "0.5",
+            "--out",
+            dir.join("bad").to_str().unwrap(),
+        ])
+        .env("GRANIMPACT_CACHE", dir.join("cache"))
+        .output()
+        .unwrap();
+    let t = text(&out);
+    assert!(!out.status.success(), "{t}");
+    assert!(t.contains("unstable") && t.contains("overlap"), "{t}");
+    assert!(t.contains("at step") && t.contains("particle id"), "{t}");
+    let csv = std::fs::read_to_string(dir.join("bad/timeseries.csv")).unwrap();
+    assert!(csv.contains("# INCOMPLETE: "), "{csv}");
+    assert!(
+        csv.lines().count() > 4,
+        "the steps before the blow-up are kept"
+    );
     let _ = std::fs::remove_dir_all(dir);
 }
 

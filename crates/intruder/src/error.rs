@@ -17,9 +17,19 @@ pub enum ImpactError {
     /// The bed could not be made or read.
     #[error(transparent)]
     Bed(#[from] bed_prep::BedError),
-    /// The engine stopped (e.g. an instability).
+    /// The engine could not start (e.g. a thread pool or setup error).
     #[error(transparent)]
     Engine(#[from] dem_core::DemError),
+    /// The run went unstable (non-finite state, overlap beyond the limit,
+    /// energy growing beyond its input); `partial` holds the record up to
+    /// the step before, marked incomplete.
+    #[error("{diagnostic}; the run up to that point is kept, marked incomplete")]
+    Unstable {
+        /// What went wrong, where and when.
+        diagnostic: dem_core::DemError,
+        /// The record so far (`stop` = `unstable`, `incomplete` set).
+        partial: Box<crate::ImpactRecord>,
+    },
     /// The contact law is invalid.
     #[error(transparent)]
     Law(#[from] contact_laws::ParameterError),

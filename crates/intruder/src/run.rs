@@ -39,6 +39,8 @@ pub enum StopReason {
     Cap,
     /// The step cap (`stop.max_steps`) was reached.
     Steps,
+    /// The run went unstable (see [`ImpactRecord::incomplete`]).
+    Unstable,
 }
 
 /// The result of one impact.
@@ -69,6 +71,11 @@ pub struct ImpactRecord {
     /// Number of bodies simulated (grains + intruder).
     #[serde(default)]
     pub bodies: usize,
+    /// `Some(diagnostic)` if the run stopped on an instability: the samples
+    /// are those before it, and the peak (if any) is only that of the part
+    /// recorded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub incomplete: Option<String>,
 }
 
 impl ImpactRecord {
@@ -270,6 +277,15 @@ fn impact<S: Space, L: ContactLaw<S>>(
     let max_steps = ((cap + expected_contact + cap) / dt).ceil() as u64 + 10;
     let window = ((2.0 * t_c / dt).round() as usize).max(1);
     let mut trailing = 0.0;
+    // Energy watch: with dissipative contacts and conservative gravity the
+    // total energy can only fall; velocity Verlet's bounded error at these
+    // steps is ~1e-4 of the contact energy (see dem-core's energy tests),
+    // so an excess of 10 % of the intruder's input kinetic energy is an
+    // instability, not integration error. Checked every 100 steps (an O(N)
+    // sum, well under 1 % of the run).
+    let energy_start = sim.total_energy();
+    let energy_input = 0.5 * mass * v0 * v0;
+    let mut energy_error = None;
     let mut next_snapshot = 0usize;
     let mut snapshot_error = None;
     let run = sim.run(max_steps, |s| {
@@ -284,6 +300,20 @@ fn impact<S: Space, L: ContactLaw<S>>(
                 return ControlFlow::Break(());
             }
             next_snapshot += 1;
+        }
+        if s.step_count().is_multiple_of(100) {
+            let excess = (s.total_energy() - energy_start) / energy_input;
+            if !(excess <= 0.1) {
+                energy_error = Some(dem_core::DemError::Unstable {
+                    step: s.step_count(),
+                    time: s.time(),
+                    quantity: "total energy above its start, / the intruder's input kinetic energy",
+                    value: excess,
+                    limit: 0.1,
+                    ids: vec![id],
+                });
+                return ControlFlow::Break(());
+            }
         }
         let x = sample(s);
         samples.push(x);
@@ -339,12 +369,16 @@ fn impact<S: Space, L: ContactLaw<S>>(
         }
         ControlFlow::Continue(())
     });
-    run?;
+    let failure = match run {
+        Err(e @ dem_core::DemError::Unstable { .. }) => Some(e),
+        Err(e) => return Err(e.into()),
+        Ok(_) => energy_error,
+    };
     if let Some(e) = snapshot_error {
         return Err(e.into());
     }
     let peak = extract(&samples, dt, 2.0 * t_c);
-    Ok(ImpactRecord {
+    let record = ImpactRecord {
         spec: spec.clone(),
         dt,
         vb: spec.vb(),
@@ -356,5 +390,17 @@ fn impact<S: Space, L: ContactLaw<S>>(
         peak,
         engine: sim.stats(),
         bodies: sim.particles().len(),
-    })
+        incomplete: None,
+    };
+    match failure {
+        None => Ok(record),
+        Some(diagnostic) => Err(ImpactError::Unstable {
+            partial: Box::new(ImpactRecord {
+                stop: StopReason::Unstable,
+                incomplete: Some(diagnostic.to_string()),
+                ..record
+            }),
+            diagnostic,
+        }),
+    }
 }
