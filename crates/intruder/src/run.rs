@@ -303,7 +303,7 @@ fn impact<S: Space, L: ContactLaw<S>>(
         }
         if s.step_count().is_multiple_of(100) {
             let excess = (s.total_energy() - energy_start) / energy_input;
-            if !(excess <= 0.1) {
+            if excess.is_nan() || excess > 0.1 {
                 energy_error = Some(dem_core::DemError::Unstable {
                     step: s.step_count(),
                     time: s.time(),
