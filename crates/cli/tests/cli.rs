@@ -387,3 +387,103 @@ fn impact_writes_vtk_snapshots_when_asked() {
     }
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// A sweep killed with SIGKILL mid-run and restarted ends with the same
+/// results table as an uninterrupted one; a run file from another code
+/// version is redone, not mixed in.
+#[cfg(unix)]
+#[test]
+fn a_killed_sweep_resumes_to_the_same_table() {
+    let dir = tmp("kill");
+    let scene = small_scene(&dir);
+    let base = std::fs::read_to_string(&scene).unwrap();
+    let mut sweep = String::new();
+    for line in base.lines() {
+        match line.strip_prefix('[') {
+            Some(rest) => sweep.push_str(&format!("\n[base.{rest}\n")),
+            None => {
+                sweep.push_str(line);
+                sweep.push('\n');
+            }
+        }
+    }
+    let sweep = format!("[base]\n{sweep}\n[speed_ratio]\nfrom = 0.05\nto = 0.2\ncount = 4\n");
+    let spec = dir.join("sweep.toml");
+    std::fs::write(&spec, sweep).unwrap();
+    let command = |out: &str| {
+        let mut c = bin();
+        c.args([
+            "sweep",
+            spec.to_str().unwrap(),
+            "--out",
+            dir.join(out).to_str().unwrap(),
+            "--threads",
+            "1",
+        ])
+        .env("GRANIMPACT_CACHE", dir.join("cache"));
+        c
+    };
+    // Reference: uninterrupted (this also makes and caches the bed).
+    let done = command("whole").output().unwrap();
+    assert!(done.status.success(), "{}", text(&done));
+    let reference = std::fs::read_to_string(dir.join("whole/results.csv")).unwrap();
+    assert_eq!(reference.lines().count(), 5, "{reference}");
+
+    // Killed as soon as its first run file lands.
+    let mut child = command("killed")
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let runs = dir.join("killed/runs");
+    let finished = |d: &std::path::Path| {
+        std::fs::read_dir(d).map_or(0, |r| {
+            r.filter_map(Result::ok)
+                .filter(|e| {
+                    let n = e.file_name().to_string_lossy().into_owned();
+                    n.ends_with(".json") && !n.starts_with('.')
+                })
+                .count()
+        })
+    };
+    let start = std::time::Instant::now();
+    while finished(&runs) == 0 {
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the sweep ended before it could be killed"
+        );
+        assert!(start.elapsed().as_secs() < 600, "no run finished");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let kept = finished(&runs);
+    assert!((1..4).contains(&kept), "{kept} runs kept");
+    assert!(!dir.join("killed/results.csv").exists());
+
+    // A run file from another code version must be redone, not reused.
+    let first = std::fs::read_dir(&runs)
+        .unwrap()
+        .filter_map(Result::ok)
+        .map(|e| e.path())
+        .find(|p| p.extension().is_some_and(|x| x == "json"))
+        .unwrap();
+    let mut forged: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&first).unwrap()).unwrap();
+    forged["code_version"] = "granimpact 0.0.0-other".into();
+    forged["f_max_smooth"] = 123.0.into();
+    std::fs::write(&first, serde_json::to_vec(&forged).unwrap()).unwrap();
+
+    let resumed = command("killed").output().unwrap();
+    assert!(resumed.status.success(), "{}", text(&resumed));
+    assert!(
+        text(&resumed).contains(&format!("{} already done", kept - 1)),
+        "{}",
+        text(&resumed)
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("killed/results.csv")).unwrap(),
+        reference
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
