@@ -1,6 +1,8 @@
 //! `granimpact`: beds, impacts, sweeps and fits from the command line.
 //! A thin layer over `bed-prep`, `intruder` and `scaling-fit`.
 
+#[cfg(test)]
+mod fuzz;
 mod output;
 mod scene_file;
 mod suggest;

@@ -83,6 +83,16 @@ fn or_one(v: &[f64], default: f64) -> Vec<f64> {
     }
 }
 
+/// The most runs one sweep file may describe.
+const MAX_RUNS: usize = 100_000;
+
+/// Parses and expands a sweep file's text (for tests and fuzzing).
+#[cfg(test)]
+pub fn parse_sweep(text: &str) -> Result<Vec<ImpactSpec>, String> {
+    let file: SweepFile = crate::scene_file::parse(text, Path::new("sweep.toml"))?;
+    scenes(&file)
+}
+
 /// The scenes of a sweep file, in a fixed order.
 fn scenes(file: &SweepFile) -> Result<Vec<ImpactSpec>, String> {
     let base = file.base.clone().unwrap_or_else(crate::default_scene);
@@ -106,6 +116,26 @@ fn scenes(file: &SweepFile) -> Result<Vec<ImpactSpec>, String> {
             }
         })
         .collect();
+    // Count before building anything: a sweep file must not be able to ask
+    // for unbounded memory.
+    let mut total = r.count as u128;
+    for n in [
+        file.gravity.len(),
+        file.mu.len(),
+        file.alpha.len(),
+        file.intruder_density.len(),
+        file.positions.len(),
+    ] {
+        total *= n.max(1) as u128;
+    }
+    for v in file.vary.values() {
+        total *= v.as_array().map_or(1, |a| a.len().max(1)) as u128;
+    }
+    if total > MAX_RUNS as u128 {
+        return Err(format!(
+            "the sweep has {total} runs (speeds × every list): at most {MAX_RUNS}; split it into several sweeps"
+        ));
+    }
     let variants = variants(&base, &file.vary)?;
     let mut out = Vec::new();
     for variant in &variants {

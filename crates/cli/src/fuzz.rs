@@ -1,0 +1,146 @@
+//! Fuzzing the scene and sweep parsers: arbitrary text and mutations of
+//! valid files (byte edits, truncations, insertions, token swaps) must give
+//! a value or a one-line error — never a panic, a hang or an unbounded
+//! allocation (a sweep asking for 10^20 runs is refused before anything is
+//! built).
+//!
+//! CI runs proptest's default number of cases; a long run sets
+//! `PROPTEST_CASES`, e.g. `PROPTEST_CASES=1000000 cargo test --release -p
+//! granimpact fuzz` (the count reached is in the closing note of issue 6).
+
+use std::path::Path;
+
+use intruder::ImpactSpec;
+use proptest::prelude::*;
+
+fn scene_text() -> String {
+    toml::to_string(&crate::default_scene()).expect("the default scene encodes")
+}
+
+fn sweep_text() -> String {
+    let mut s = String::from(
+        "mu = [0.0, 0.5]\n\n[speed_ratio]\nfrom = 1e-3\nto = 1.0\ncount = 2\n\n[vary]\n\"bed.law.gamma_n\" = [0.5, 1.0]\n\"intruder.diameter\" = [5.0, 7.0]\n\n",
+    );
+    for line in scene_text().lines() {
+        match line.strip_prefix('[') {
+            Some(rest) => s.push_str(&format!("[base.{rest}\n")),
+            None if s.contains("[base") => {
+                s.push_str(line);
+                s.push('\n');
+            }
+            None => {
+                // Top-level scene keys go under [base].
+                s.push_str("[base]\n");
+                s.push_str(line);
+                s.push('\n');
+            }
+        }
+    }
+    s
+}
+
+fn mutate(base: &str, edits: &[(f64, u8, u8)], tokens: &[(f64, usize)]) -> String {
+    const TOKENS: [&str; 14] = [
+        "",
+        "-1",
+        "0",
+        "1e308",
+        "-1e308",
+        "nan",
+        "inf",
+        "1e20",
+        "18446744073709551615",
+        "\"x\"",
+        "[]",
+        "[1e9, 1e9]",
+        "{}",
+        "=",
+    ];
+    let mut v = base.as_bytes().to_vec();
+    for &(at, kind, byte) in edits {
+        let i = ((at * v.len() as f64) as usize).min(v.len());
+        match kind {
+            0 if i < v.len() => v[i] = byte,
+            1 => v.insert(i, byte),
+            2 if i < v.len() => {
+                v.remove(i);
+            }
+            3 => v.truncate(i),
+            _ => {}
+        }
+    }
+    let text = String::from_utf8_lossy(&v).into_owned();
+    let mut words: Vec<String> = text.split(' ').map(str::to_string).collect();
+    for &(at, k) in tokens {
+        let i = ((at * words.len() as f64) as usize).min(words.len().saturating_sub(1));
+        if let Some(w) = words.get_mut(i) {
+            *w = TOKENS[k % TOKENS.len()].to_string();
+        }
+    }
+    words.join(" ")
+}
+
+fn check_scene(text: &str) {
+    match crate::scene_file::parse::<ImpactSpec>(text, Path::new("fuzz.toml")) {
+        Ok(spec) => {
+            if let Err(e) = spec.validate() {
+                let msg = crate::scene_file::scene_error(text, Path::new("fuzz.toml"), "", &e);
+                assert!(!msg.contains('\n'), "{msg}");
+            }
+        }
+        Err(msg) => assert!(!msg.contains('\n'), "{msg}"),
+    }
+}
+
+fn check_sweep(text: &str) {
+    if let Ok(scenes) = crate::sweep::parse_sweep(text) {
+        assert!(scenes.len() <= 100_000);
+    }
+}
+
+proptest! {
+    #[test]
+    fn scene_parser_survives_arbitrary_text(text in ".{0,400}") {
+        check_scene(&text);
+    }
+
+    #[test]
+    fn scene_parser_survives_mutations(
+        edits in prop::collection::vec((0.0..1.0f64, 0..5u8, any::<u8>()), 0..6),
+        tokens in prop::collection::vec((0.0..1.0f64, 0..14usize), 0..6),
+    ) {
+        check_scene(&mutate(&scene_text(), &edits, &tokens));
+    }
+
+    #[test]
+    fn sweep_parser_survives_arbitrary_text(text in ".{0,400}") {
+        check_sweep(&text);
+    }
+
+    #[test]
+    fn sweep_parser_survives_mutations(
+        edits in prop::collection::vec((0.0..1.0f64, 0..5u8, any::<u8>()), 0..6),
+        tokens in prop::collection::vec((0.0..1.0f64, 0..14usize), 0..6),
+    ) {
+        check_sweep(&mutate(&sweep_text(), &edits, &tokens));
+    }
+}
+
+#[test]
+fn the_unmutated_files_parse() {
+    check_scene(&scene_text());
+    let scenes = crate::sweep::parse_sweep(&sweep_text()).unwrap();
+    // 2 speeds × 2 μ × 2 γ_n × 2 D.
+    assert_eq!(scenes.len(), 16);
+}
+
+#[test]
+fn a_sweep_of_too_many_runs_is_refused_before_it_is_built() {
+    let text = format!(
+        "[speed_ratio]\nfrom = 1e-3\nto = 1.0\ncount = 10000\n\n[vary]\n\"intruder.gap\" = [{}]\n\"intruder.density\" = [{}]\n",
+        vec!["0.01"; 100].join(", "),
+        vec!["4.0"; 100].join(", ")
+    );
+    let e = crate::sweep::parse_sweep(&text).unwrap_err();
+    assert!(e.contains("100000000 runs") && e.contains("at most"), "{e}");
+}
