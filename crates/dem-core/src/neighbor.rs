@@ -282,7 +282,9 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
             .map(|k| 1.0 / grid.inv_width[k])
             .fold(f64::INFINITY, f64::min);
         let chunks = n.div_ceil(CHUNK);
-        let built: Vec<(Vec<u32>, Vec<u32>)> = pool.install(|| {
+        let walls = &domain.walls;
+        type Built = (Vec<u32>, Vec<u32>, Vec<u32>, Vec<u32>);
+        let built: Vec<Built> = pool.install(|| {
             (0..chunks)
                 .into_par_iter()
                 .map(|c| {
@@ -290,7 +292,17 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
                     let mut counts = Vec::with_capacity(b - a);
                     let mut partners = Vec::with_capacity(8 * (b - a));
                     let mut around = Vec::with_capacity(27);
+                    let mut wall_counts = Vec::with_capacity(b - a);
+                    let mut wall_ids = Vec::new();
                     for i in a..b {
+                        // Walls: candidates within r + skin of the plane.
+                        let before = wall_ids.len();
+                        for (w, wall) in walls.iter().enumerate() {
+                            if wall.distance(&pos[i]) < rad[i] + skin {
+                                wall_ids.push(w as u32);
+                            }
+                        }
+                        wall_counts.push((wall_ids.len() - before) as u32);
                         let first = partners.len();
                         let xi = pos[i];
                         let c = grid.coords::<S>(&xi);
@@ -323,68 +335,97 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
                         partners[first..].sort_unstable();
                         counts.push((partners.len() - first) as u32);
                     }
-                    (counts, partners)
+                    (counts, partners, wall_counts, wall_ids)
                 })
                 .collect()
         });
         let mut offsets = Vec::with_capacity(n + 1);
         offsets.push(0u32);
         let mut partners = Vec::new();
-        for (counts, p) in built {
+        let mut wall_offsets = Vec::with_capacity(n + 1);
+        wall_offsets.push(0u32);
+        let mut wall_ids = Vec::new();
+        for (counts, p, wcounts, w) in built {
             for cnt in counts {
                 offsets.push(offsets.last().copied().unwrap_or(0) + cnt);
             }
             partners.extend_from_slice(&p);
+            for cnt in wcounts {
+                wall_offsets.push(wall_offsets.last().copied().unwrap_or(0) + cnt);
+            }
+            wall_ids.extend_from_slice(&w);
         }
         let npairs = partners.len();
 
-        // Walls: candidates within r + skin of the plane.
-        let mut wall_offsets = Vec::with_capacity(n + 1);
-        wall_offsets.push(0u32);
-        let mut wall_ids = Vec::new();
-        for i in 0..n {
-            for (w, wall) in domain.walls.iter().enumerate() {
-                if wall.distance(&pos[i]) < rad[i] + skin {
-                    wall_ids.push(w as u32);
+        // History carried by (owner id, partner id) and (id, wall), in
+        // parallel over the same fixed chunks (each entry is a lookup, so
+        // the result does not depend on the split).
+        let (history, wall_history) = match &old {
+            None => (
+                vec![H::default(); npairs],
+                vec![H::default(); wall_ids.len()],
+            ),
+            Some(old) => {
+                let (offsets, partners) = (&offsets, &partners);
+                let (wall_offsets, wall_ids) = (&wall_offsets, &wall_ids);
+                let parts: Vec<(Vec<H>, Vec<H>)> = pool.install(|| {
+                    (0..chunks)
+                        .into_par_iter()
+                        .map(|c| {
+                            let (a, b) = (c * CHUNK, ((c + 1) * CHUNK).min(n));
+                            let mut h = Vec::with_capacity((offsets[b] - offsets[a]) as usize);
+                            let mut wh =
+                                Vec::with_capacity((wall_offsets[b] - wall_offsets[a]) as usize);
+                            for i in a..b {
+                                let pairs = offsets[i] as usize..offsets[i + 1] as usize;
+                                let wpairs = wall_offsets[i] as usize..wall_offsets[i + 1] as usize;
+                                let old_i = old
+                                    .local_of_id
+                                    .get(ids[i] as usize)
+                                    .map(|&o| o as usize)
+                                    // A particle added since the last
+                                    // rebuild has no old list.
+                                    .filter(|&o| o + 1 < old.offsets.len());
+                                let Some(old_i) = old_i else {
+                                    h.extend(pairs.map(|_| H::default()));
+                                    wh.extend(wpairs.map(|_| H::default()));
+                                    continue;
+                                };
+                                let (oa, ob) =
+                                    (old.offsets[old_i] as usize, old.offsets[old_i + 1] as usize);
+                                for k in pairs {
+                                    let pid = ids[partners[k] as usize];
+                                    h.push(
+                                        (oa..ob)
+                                            .find(|&m| old.ids[old.partners[m] as usize] == pid)
+                                            .map_or_else(H::default, |m| old.history[m]),
+                                    );
+                                }
+                                let (wa, wb) = (
+                                    old.wall_offsets[old_i] as usize,
+                                    old.wall_offsets[old_i + 1] as usize,
+                                );
+                                for k in wpairs {
+                                    wh.push(
+                                        (wa..wb)
+                                            .find(|&m| old.wall_ids[m] == wall_ids[k])
+                                            .map_or_else(H::default, |m| old.wall_history[m]),
+                                    );
+                                }
+                            }
+                            (h, wh)
+                        })
+                        .collect()
+                });
+                let mut history = Vec::with_capacity(npairs);
+                let mut wall_history = Vec::with_capacity(wall_ids.len());
+                for (h, wh) in parts {
+                    history.extend_from_slice(&h);
+                    wall_history.extend_from_slice(&wh);
                 }
+                (history, wall_history)
             }
-            wall_offsets.push(wall_ids.len() as u32);
-        }
-
-        // History carried by (owner id, partner id) and (id, wall).
-        let mut history = vec![H::default(); npairs];
-        let mut wall_history = vec![H::default(); wall_ids.len()];
-        if let Some(old) = old {
-            for i in 0..n {
-                let Some(&old_i) = old.local_of_id.get(ids[i] as usize) else {
-                    continue;
-                };
-                let old_i = old_i as usize;
-                if old_i + 1 >= old.offsets.len() {
-                    continue; // particle added since the last rebuild
-                }
-                let (oa, ob) = (old.offsets[old_i] as usize, old.offsets[old_i + 1] as usize);
-                if oa < ob {
-                    for k in offsets[i] as usize..offsets[i + 1] as usize {
-                        let pid = ids[partners[k] as usize];
-                        if let Some(m) =
-                            (oa..ob).find(|&m| old.ids[old.partners[m] as usize] == pid)
-                        {
-                            history[k] = old.history[m];
-                        }
-                    }
-                }
-                let (wa, wb) = (
-                    old.wall_offsets[old_i] as usize,
-                    old.wall_offsets[old_i + 1] as usize,
-                );
-                for k in wall_offsets[i] as usize..wall_offsets[i + 1] as usize {
-                    if let Some(m) = (wa..wb).find(|&m| old.wall_ids[m] == wall_ids[k]) {
-                        wall_history[k] = old.wall_history[m];
-                    }
-                }
-            }
-        }
+        };
 
         // Transposed list: pairs by partner, in pair order.
         let mut reverse_offsets = vec![0u32; n + 1];
