@@ -80,6 +80,8 @@ fn main() -> ExitCode {
 }
 
 struct Options {
+    /// The command line, for the record.
+    args: String,
     quick: bool,
     threads: Vec<usize>,
     vs_lammps: bool,
@@ -90,6 +92,7 @@ struct Options {
 
 fn parse(args: &[String]) -> Result<Options, String> {
     let mut o = Options {
+        args: args.join(" "),
         quick: false,
         threads: vec![1, 2],
         vs_lammps: false,
@@ -195,7 +198,16 @@ fn bench(args: &[String]) -> Result<(), String> {
     }
     println!("{report}");
     if o.write && !o.quick {
-        write_section(Path::new("BENCHMARKS.md"), &report)?;
+        let mut key: Vec<&str> = o.scenes.iter().map(|x| x.key()).collect();
+        key.sort_unstable();
+        let mut key = key.join(",");
+        if o.scaling {
+            key.push_str(" + scaling");
+        }
+        if o.vs_lammps {
+            key.push_str(" + LAMMPS");
+        }
+        write_section(Path::new("BENCHMARKS.md"), &key, &report)?;
         eprintln!("bench: BENCHMARKS.md updated");
     }
     Ok(())
@@ -232,8 +244,9 @@ fn table(rows: &[Measurement], o: &Options) -> String {
     let _ = writeln!(s, "- **Machine:** {}", machine());
     let _ = writeln!(
         s,
-        "- **Command:** `cargo xtask bench{}`",
-        if o.quick { " --quick" } else { "" }
+        "- **Command:** `cargo xtask bench{}{}`",
+        if o.args.is_empty() { "" } else { " " },
+        o.args
     );
     let _ = writeln!(
         s,
@@ -293,16 +306,20 @@ fn table_rows(rows: &[Measurement]) -> String {
     s
 }
 
-const BEGIN: &str = "<!-- cargo xtask bench: begin -->";
-const END: &str = "<!-- cargo xtask bench: end -->";
-
-/// Replaces the marked section of `path` (or appends it), atomically.
-fn write_section(path: &Path, report: &str) -> Result<(), String> {
+/// Replaces the section of `path` marked for this selection of scenes
+/// (`key`, e.g. `a,b,c,d + scaling`), or appends it, atomically: runs of
+/// different selections keep their own sections.
+fn write_section(path: &Path, key: &str, report: &str) -> Result<(), String> {
+    let begin = format!("<!-- cargo xtask bench [{key}]: begin -->");
+    let end = format!("<!-- cargo xtask bench [{key}]: end -->");
     let old = std::fs::read_to_string(path).unwrap_or_default();
-    let section = format!("{BEGIN}\n## Standard scenes (`cargo xtask bench`)\n\n{report}\n{END}");
-    let new = match (old.find(BEGIN), old.find(END)) {
-        (Some(a), Some(b)) if b > a => format!("{}{}{}", &old[..a], section, &old[b + END.len()..]),
-        _ => format!("{}\n{section}\n", old.trim_end()),
+    let section =
+        format!("{begin}\n## Standard scenes (`cargo xtask bench`: {key})\n\n{report}\n{end}");
+    let new = match (old.find(&begin), old.find(&end)) {
+        (Some(a), Some(b)) if b > a => {
+            format!("{}{}{}", &old[..a], section, &old[b + end.len()..])
+        }
+        _ => format!("{}\n\n{section}\n", old.trim_end()),
     };
     dem_core::io::write_atomic(path, new.as_bytes()).map_err(|e| e.to_string())
 }
