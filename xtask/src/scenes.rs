@@ -165,6 +165,20 @@ fn impact<S: Space>(
     quick: bool,
 ) -> Result<Measurement, String> {
     let cache = BedCache::default_location();
+    if scene == Scene::Impact2dFrictional {
+        // Scene (a)'s settled bed under the (b) law: a frictional 2D bed of
+        // 10,000 disks did not reach the static criterion within 10 minutes
+        // (frictional grains here have no rolling resistance; see the
+        // notes of issue 3), and (b) times the step, not the physics. The
+        // grains start slightly out of balance (α = 1.5 forces at Hookean
+        // overlaps) and compact a little during the run.
+        let a = impact_scene(Scene::Impact2d, quick);
+        let (mut bed, _) = cache
+            .get_or_make::<S>(&a.bed, par, |_| {})
+            .map_err(|e| e.to_string())?;
+        bed.spec = spec.bed.clone();
+        return time_impact(scene, spec, &bed, par, quick);
+    }
     if !cache.path(&spec.bed).exists() {
         eprintln!(
             "bench: settling the bed of scene {} first (cached in {})",
@@ -175,8 +189,18 @@ fn impact<S: Space>(
     let (bed, _) = cache
         .get_or_make::<S>(&spec.bed, par, |_| {})
         .map_err(|e| e.to_string())?;
+    time_impact(scene, spec, &bed, par, quick)
+}
+
+fn time_impact<S: Space>(
+    scene: Scene,
+    spec: &ImpactSpec,
+    bed: &bed_prep::Bed<S>,
+    par: Parallelism,
+    quick: bool,
+) -> Result<Measurement, String> {
     let start = std::time::Instant::now();
-    let rec = run_impact(spec, &bed, par).map_err(|e| e.to_string())?;
+    let rec = run_impact(spec, bed, par).map_err(|e| e.to_string())?;
     let wall = start.elapsed().as_secs_f64();
     let e = rec.engine;
     Ok(Measurement {
