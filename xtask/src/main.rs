@@ -1,6 +1,6 @@
 //! Project tasks.
 //!
-//! `cargo xtask bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--vs-lammps] [--no-scaling] [--no-write]`
+//! `cargo xtask bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write]`
 //! runs the standard benchmark scenes, each in a fresh process (so peak
 //! memory is per scene), at each thread count, and prints ns per
 //! particle-step with the split neighbour / pair / gather / drift / other
@@ -67,7 +67,7 @@ fn main() -> ExitCode {
         Some("bench") => bench(&args[1..]),
         Some("bench-one") => bench_one(&args[1..]),
         _ => Err(
-            "usage: cargo xtask bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--vs-lammps] [--no-scaling] [--no-write]".into(),
+            "usage: cargo xtask bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write]".into(),
         ),
     };
     match result {
@@ -107,6 +107,19 @@ fn parse(args: &[String]) -> Result<Options, String> {
             "--vs-lammps" => o.vs_lammps = true,
             "--no-write" => o.write = false,
             "--no-scaling" => o.scaling = false,
+            "--grains-3d" => {
+                let v = it.next().ok_or("`--grains-3d` needs a number")?;
+                match v.parse::<usize>() {
+                    Ok(n) if n >= 1 => {
+                        let _ = scenes::GRAINS_3D.set(n);
+                    }
+                    _ => {
+                        return Err(format!(
+                            "invalid `--grains-3d` = {v:?}: must be an integer >= 1"
+                        ));
+                    }
+                }
+            }
             "--threads" => {
                 let v = it.next().ok_or("`--threads` needs a list, e.g. 1,2")?;
                 o.threads = v
@@ -138,6 +151,9 @@ fn measure_named(scene: &str, threads: usize, quick: bool) -> Result<Measurement
     let exe = std::env::current_exe().map_err(|e| e.to_string())?;
     let mut cmd = Command::new(exe);
     cmd.arg("bench-one").arg(scene).arg(threads.to_string());
+    if let Some(n) = scenes::GRAINS_3D.get() {
+        cmd.arg("--grains-3d").arg(n.to_string());
+    }
     if quick {
         cmd.arg("--quick");
     }
@@ -206,6 +222,9 @@ fn bench(args: &[String]) -> Result<(), String> {
         }
         if o.vs_lammps {
             key.push_str(" + LAMMPS");
+        }
+        if let Some(n) = scenes::GRAINS_3D.get() {
+            key.push_str(&format!(", 3D scenes at {n} grains"));
         }
         write_section(Path::new("BENCHMARKS.md"), &key, &report)?;
         eprintln!("bench: BENCHMARKS.md updated");
@@ -339,6 +358,13 @@ fn bench_one(args: &[String]) -> Result<(), String> {
         .and_then(|t| t.parse().ok())
         .ok_or("bench-one needs a thread count")?;
     let quick = args.iter().any(|a| a == "--quick");
+    if let Some(k) = args.iter().position(|a| a == "--grains-3d") {
+        let n = args
+            .get(k + 1)
+            .and_then(|v| v.parse().ok())
+            .ok_or("bad --grains-3d")?;
+        let _ = scenes::GRAINS_3D.set(n);
+    }
     let mut m = match name.strip_prefix("lattice:") {
         Some(n) => scenes::run_lattice(n.parse().map_err(|_| "bad lattice size")?, threads)?,
         None => Scene::parse(name)?.run(threads, quick)?,

@@ -121,12 +121,16 @@ impl Scene {
 
 /// Bed sizes: (2D, 3D).
 fn sizes(quick: bool) -> (usize, usize) {
-    if quick {
+    let (n2, n3) = if quick {
         (500, 2500)
     } else {
         (10_000, 100_000)
-    }
+    };
+    (n2, GRAINS_3D.get().copied().unwrap_or(n3))
 }
+
+/// `--grains-3d N`: another size for the 3D scenes (c) and (d).
+pub static GRAINS_3D: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
 
 /// The impact scene of (a), (b) or (c), capped at the scene's steps.
 pub fn impact_scene(scene: Scene, quick: bool) -> ImpactSpec {
