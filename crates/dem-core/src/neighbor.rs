@@ -254,7 +254,6 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
             order[fill[c as usize] as usize] = i as u32;
             fill[c as usize] += 1;
         }
-
         // Keep what is needed to carry history (nothing for zero-size history).
         let carry = std::mem::size_of::<H>() > 0;
         let old = carry.then(|| OldLists {
@@ -267,7 +266,6 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
             wall_ids: std::mem::take(&mut self.wall_ids),
             wall_history: std::mem::take(&mut self.wall_history),
         });
-
         particles.permute(&order);
         let sorted_cell: Vec<u32> = order.iter().map(|&o| cell[o as usize]).collect();
 
@@ -283,6 +281,23 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
             .fold(f64::INFINITY, f64::min);
         let chunks = n.div_ceil(CHUNK);
         let walls = &domain.walls;
+        // Minimum image for positions just wrapped into the box (so each
+        // component of a difference is within one period): two compares
+        // per periodic axis instead of a division and a `round` call.
+        let periods: Vec<(usize, f64)> = (0..S::DIM)
+            .filter_map(|k| domain.periodic_bounds(k).map(|(lo, hi)| (k, hi - lo)))
+            .collect();
+        let image = |mut d: S::Vector| {
+            for &(k, l) in &periods {
+                let x = S::component(&d, k);
+                if x > 0.5 * l {
+                    S::set_component(&mut d, k, x - l);
+                } else if x < -0.5 * l {
+                    S::set_component(&mut d, k, x + l);
+                }
+            }
+            d
+        };
         type Built = (Vec<u32>, Vec<u32>, Vec<u32>, Vec<u32>);
         let built: Vec<Built> = pool.install(|| {
             (0..chunks)
@@ -292,6 +307,8 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
                     let mut counts = Vec::with_capacity(b - a);
                     let mut partners = Vec::with_capacity(8 * (b - a));
                     let mut around = Vec::with_capacity(27);
+                    let mut stencil_of: Option<(u32, i64)> = None;
+                    let mut runs: Vec<(usize, usize)> = Vec::with_capacity(27);
                     let mut wall_counts = Vec::with_capacity(b - a);
                     let mut wall_ids = Vec::new();
                     for i in a..b {
@@ -312,22 +329,35 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
                         } else {
                             1
                         };
-                        grid.neighbours::<S>(c, reach, &mut around);
-                        for &nc in &around {
-                            for j in start[nc] as usize..start[nc + 1] as usize {
+                        // Grains of one cell share a stencil (particles are
+                        // sorted by cell): build it once per cell.
+                        // Cells adjacent in memory (a row along x) merge
+                        // into one run of particles: fewer, longer loops.
+                        let key = (sorted_cell[i], reach);
+                        if stencil_of != Some(key) {
+                            grid.neighbours::<S>(c, reach, &mut around);
+                            around.sort_unstable();
+                            runs.clear();
+                            for &nc in &around {
+                                match runs.last_mut() {
+                                    Some((_, end)) if *end == nc => *end = nc + 1,
+                                    _ => runs.push((nc, nc + 1)),
+                                }
+                            }
+                            stencil_of = Some(key);
+                        }
+                        for &(ca, cb) in &runs {
+                            for j in start[ca] as usize..start[cb] as usize {
                                 // Owner: the large body of a mixed pair,
                                 // else the lower id.
-                                let owns = if large[i] != large[j] {
-                                    large[i]
-                                } else {
-                                    ids[i] < ids[j]
-                                };
-                                if !owns {
-                                    continue;
-                                }
+                                // Computed without branches (the ownership
+                                // test is a coin flip the predictor loses).
+                                let owns = (large[i] & !large[j])
+                                    | ((large[i] == large[j]) & (ids[i] < ids[j]));
                                 let reach = rad[i] + rad[j] + skin;
-                                let d = domain.separation(&xi, &pos[j]);
-                                if S::norm_squared(&d) < reach * reach {
+                                let d = image(xi - pos[j]);
+                                let near = S::norm_squared(&d) < reach * reach;
+                                if owns & near {
                                     partners.push(j as u32);
                                 }
                             }
@@ -426,7 +456,6 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
                 (history, wall_history)
             }
         };
-
         // Transposed list: pairs by partner, in pair order.
         let mut reverse_offsets = vec![0u32; n + 1];
         for &j in &partners {
