@@ -254,7 +254,7 @@ fn bad_specs_name_the_field() {
             law: contact_laws::LawSpec { mu: -1.0, ..s.law },
             ..s.clone()
         }),
-        "mu"
+        "law.mu"
     );
     assert_eq!(
         field(BedSpec {
