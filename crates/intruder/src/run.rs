@@ -96,6 +96,20 @@ impl ImpactRecord {
     }
 }
 
+/// Largest allowed rise of the total energy above its start, in units of
+/// the intruder's input kinetic energy (see the energy watch in `impact`).
+const ENERGY_LIMIT: f64 = 0.1;
+
+/// Rise of the total energy above its start, per unit input energy.
+fn energy_excess(now: f64, start: f64, input: f64) -> f64 {
+    (now - start) / input
+}
+
+/// Whether an energy rise (or a non-finite energy) marks a run unstable.
+fn energy_runaway(excess: f64) -> bool {
+    !excess.is_finite() || excess > ENERGY_LIMIT
+}
+
 /// Places the intruder of `spec` above `bed`, runs the impact and extracts
 /// the peak. Deterministic whatever `parallelism`.
 pub fn run_impact<S: Space>(
@@ -302,14 +316,14 @@ fn impact<S: Space, L: ContactLaw<S>>(
             next_snapshot += 1;
         }
         if s.step_count().is_multiple_of(100) {
-            let excess = (s.total_energy() - energy_start) / energy_input;
-            if excess.is_nan() || excess > 0.1 {
+            let excess = energy_excess(s.total_energy(), energy_start, energy_input);
+            if energy_runaway(excess) {
                 energy_error = Some(dem_core::DemError::Unstable {
                     step: s.step_count(),
                     time: s.time(),
                     quantity: "total energy above its start, / the intruder's input kinetic energy",
                     value: excess,
-                    limit: 0.1,
+                    limit: ENERGY_LIMIT,
                     ids: vec![id],
                 });
                 return ControlFlow::Break(());
@@ -402,5 +416,21 @@ fn impact<S: Space, L: ContactLaw<S>>(
             }),
             diagnostic,
         }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_energy_watch_trips_on_a_rise_or_a_non_finite_energy() {
+        // Energy falling (dissipation) or rising by integration error: fine.
+        assert!(!energy_runaway(energy_excess(90.0, 100.0, 10.0)));
+        assert!(!energy_runaway(energy_excess(100.5, 100.0, 10.0)));
+        // A rise of 20 % of the input, NaN or ∞: unstable.
+        assert!(energy_runaway(energy_excess(102.0, 100.0, 10.0)));
+        assert!(energy_runaway(energy_excess(f64::NAN, 100.0, 10.0)));
+        assert!(energy_runaway(energy_excess(f64::INFINITY, 100.0, 10.0)));
     }
 }
