@@ -56,6 +56,34 @@ pub struct Measurement {
 }
 
 impl Measurement {
+    /// A measurement of `wall` seconds from the engine's counters `e`.
+    fn new(
+        scene: String,
+        threads: usize,
+        bodies: usize,
+        wall: f64,
+        e: &dem_core::Stats,
+        dt: f64,
+    ) -> Self {
+        Self {
+            scene,
+            threads,
+            bodies,
+            steps: e.steps,
+            rebuilds: e.rebuilds,
+            listed_pairs: e.listed_pairs,
+            wall,
+            neighbor: e.times.neighbor.as_secs_f64(),
+            pair: e.times.pair.as_secs_f64(),
+            gather: e.times.gather.as_secs_f64(),
+            drift: e.times.drift.as_secs_f64(),
+            dt,
+            peak_rss: None,
+            f_max_raw: None,
+            t_max_raw: None,
+        }
+    }
+
     fn ns_per_particle_step(&self, seconds: f64) -> f64 {
         seconds * 1e9 / (self.bodies as f64 * self.steps as f64)
     }

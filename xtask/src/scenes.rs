@@ -89,23 +89,14 @@ impl Scene {
                 // The timers cover the steps up to the last report; scale
                 // the wall time to the same steps.
                 let e = p.engine;
-                Ok(Measurement {
-                    scene: self.title(quick),
+                Ok(Measurement::new(
+                    self.title(quick),
                     threads,
-                    bodies: n3,
-                    steps: e.steps,
-                    rebuilds: e.rebuilds,
-                    listed_pairs: e.listed_pairs,
-                    wall: wall * e.steps as f64 / steps.max(1) as f64,
-                    neighbor: e.times.neighbor.as_secs_f64(),
-                    pair: e.times.pair.as_secs_f64(),
-                    gather: e.times.gather.as_secs_f64(),
-                    drift: e.times.drift.as_secs_f64(),
-                    dt: 0.0,
-                    peak_rss: None,
-                    f_max_raw: None,
-                    t_max_raw: None,
-                })
+                    n3,
+                    wall * e.steps as f64 / steps.max(1) as f64,
+                    &e,
+                    0.0,
+                ))
             }
             _ => {
                 let spec = impact_scene(self, quick);
@@ -207,26 +198,14 @@ fn time_impact<S: Space>(
     let rec = run_impact(spec, bed, par).map_err(|e| e.to_string())?;
     let wall = start.elapsed().as_secs_f64();
     let e = rec.engine;
-    Ok(Measurement {
-        scene: scene.title(quick),
-        threads: match par {
-            Parallelism::Threads(n) => n,
-            _ => 1,
-        },
-        bodies: rec.bodies,
-        steps: e.steps,
-        rebuilds: e.rebuilds,
-        listed_pairs: e.listed_pairs,
-        wall,
-        neighbor: e.times.neighbor.as_secs_f64(),
-        pair: e.times.pair.as_secs_f64(),
-        gather: e.times.gather.as_secs_f64(),
-        drift: e.times.drift.as_secs_f64(),
-        dt: rec.dt,
-        peak_rss: None,
-        f_max_raw: rec.peak.map(|p| p.f_max_raw),
-        t_max_raw: rec.peak.map(|p| p.t_max_raw),
-    })
+    let threads = match par {
+        Parallelism::Threads(n) => n,
+        _ => 1,
+    };
+    let mut m = Measurement::new(scene.title(quick), threads, rec.bodies, wall, &e, rec.dt);
+    m.f_max_raw = rec.peak.map(|p| p.f_max_raw);
+    m.t_max_raw = rec.peak.map(|p| p.t_max_raw);
+    Ok(m)
 }
 
 /// Bodies in the O(N) scaling scenes (3D cubic lattices).
@@ -307,21 +286,12 @@ pub fn run_lattice(n: usize, threads: usize) -> Result<Measurement, String> {
         .map_err(|e| e.to_string())?;
     let wall = start.elapsed().as_secs_f64();
     let e = sim.stats();
-    Ok(Measurement {
-        scene: format!("3D cubic lattice, {bodies} spheres, Hertz μ = 0.5"),
+    Ok(Measurement::new(
+        format!("3D cubic lattice, {bodies} spheres, Hertz μ = 0.5"),
         threads,
         bodies,
-        steps: e.steps,
-        rebuilds: e.rebuilds,
-        listed_pairs: e.listed_pairs,
         wall,
-        neighbor: e.times.neighbor.as_secs_f64(),
-        pair: e.times.pair.as_secs_f64(),
-        gather: e.times.gather.as_secs_f64(),
-        drift: e.times.drift.as_secs_f64(),
+        &e,
         dt,
-        peak_rss: None,
-        f_max_raw: None,
-        t_max_raw: None,
-    })
+    ))
 }

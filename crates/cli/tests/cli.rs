@@ -38,6 +38,48 @@ fn small_scene(dir: &std::path::Path) -> PathBuf {
     path
 }
 
+/// The small scene as a sweep file's `[base]`, with `count` speeds from
+/// v0/v_b = 0.05 to 0.2; returns the file's path.
+fn small_sweep(dir: &std::path::Path, count: usize) -> PathBuf {
+    let base = std::fs::read_to_string(small_scene(dir)).unwrap();
+    let mut sweep = String::from("[base]\n");
+    for line in base.lines() {
+        match line.strip_prefix('[') {
+            Some(rest) => sweep.push_str(&format!("\n[base.{rest}\n")),
+            None => {
+                sweep.push_str(line);
+                sweep.push('\n');
+            }
+        }
+    }
+    sweep.push_str(&format!(
+        "\n[speed_ratio]\nfrom = 0.05\nto = 0.2\ncount = {count}\n"
+    ));
+    let path = dir.join("sweep.toml");
+    std::fs::write(&path, sweep).unwrap();
+    path
+}
+
+/// `granimpact sweep SPEC --out DIR/OUT --threads T`, with the test's bed cache.
+fn sweep_command(
+    dir: &std::path::Path,
+    spec: &std::path::Path,
+    out: &str,
+    threads: u32,
+) -> Command {
+    let mut c = bin();
+    c.args([
+        "sweep",
+        spec.to_str().unwrap(),
+        "--out",
+        dir.join(out).to_str().unwrap(),
+        "--threads",
+        &threads.to_string(),
+    ])
+    .env("GRANIMPACT_CACHE", dir.join("cache"));
+    c
+}
+
 #[test]
 fn the_default_scene_round_trips_through_toml() {
     let out = bin().args(["scene", "--print-default"]).output().unwrap();
@@ -218,38 +260,8 @@ fn bad_input_gives_one_clear_line_and_a_failure_code() {
 #[test]
 fn sweeps_resume_and_fits_read_tables() {
     let dir = tmp("sweep");
-    let scene = small_scene(&dir);
-    let base = std::fs::read_to_string(&scene).unwrap();
-    // The scene as the sweep's [base] table.
-    let mut sweep = String::new();
-    for line in base.lines() {
-        let l = match line.strip_prefix('[') {
-            Some(rest) => format!("[base.{rest}"),
-            None => line.to_string(),
-        };
-        sweep.push_str(&l);
-        sweep.push('\n');
-    }
-    let sweep = format!(
-        "[base]\n{}\n[speed_ratio]\nfrom = 0.05\nto = 0.2\ncount = 2\n",
-        sweep.replace("[base.", "\n[base.")
-    );
-    let spec = dir.join("sweep.toml");
-    std::fs::write(&spec, sweep).unwrap();
-    let run = || {
-        bin()
-            .args([
-                "sweep",
-                spec.to_str().unwrap(),
-                "--out",
-                dir.join("out").to_str().unwrap(),
-                "--threads",
-                "2",
-            ])
-            .env("GRANIMPACT_CACHE", dir.join("cache"))
-            .output()
-            .unwrap()
-    };
+    let spec = small_sweep(&dir, 2);
+    let run = || sweep_command(&dir, &spec, "out", 2).output().unwrap();
     let first = run();
     assert!(first.status.success(), "{}", text(&first));
     let table = std::fs::read_to_string(dir.join("out/results.csv")).unwrap();
@@ -272,20 +284,7 @@ fn sweeps_resume_and_fits_read_tables() {
         sweep.replace("count = 2", "count = 1") + "\n[vary]\n\"intruder.gap\" = [0.01, 0.02]\n";
     let vspec = dir.join("vary.toml");
     std::fs::write(&vspec, &varied).unwrap();
-    let vrun = |spec: &std::path::Path| {
-        bin()
-            .args([
-                "sweep",
-                spec.to_str().unwrap(),
-                "--out",
-                dir.join("out").to_str().unwrap(),
-                "--threads",
-                "2",
-            ])
-            .env("GRANIMPACT_CACHE", dir.join("cache"))
-            .output()
-            .unwrap()
-    };
+    let vrun = |spec: &std::path::Path| sweep_command(&dir, spec, "out", 2).output().unwrap();
     let out = vrun(&vspec);
     assert!(out.status.success(), "{}", text(&out));
     assert!(text(&out).contains("1 already done"), "{}", text(&out));
@@ -395,34 +394,8 @@ fn impact_writes_vtk_snapshots_when_asked() {
 #[test]
 fn a_killed_sweep_resumes_to_the_same_table() {
     let dir = tmp("kill");
-    let scene = small_scene(&dir);
-    let base = std::fs::read_to_string(&scene).unwrap();
-    let mut sweep = String::new();
-    for line in base.lines() {
-        match line.strip_prefix('[') {
-            Some(rest) => sweep.push_str(&format!("\n[base.{rest}\n")),
-            None => {
-                sweep.push_str(line);
-                sweep.push('\n');
-            }
-        }
-    }
-    let sweep = format!("[base]\n{sweep}\n[speed_ratio]\nfrom = 0.05\nto = 0.2\ncount = 4\n");
-    let spec = dir.join("sweep.toml");
-    std::fs::write(&spec, sweep).unwrap();
-    let command = |out: &str| {
-        let mut c = bin();
-        c.args([
-            "sweep",
-            spec.to_str().unwrap(),
-            "--out",
-            dir.join(out).to_str().unwrap(),
-            "--threads",
-            "1",
-        ])
-        .env("GRANIMPACT_CACHE", dir.join("cache"));
-        c
-    };
+    let spec = small_sweep(&dir, 4);
+    let command = |out: &str| sweep_command(&dir, &spec, out, 1);
     // Reference: uninterrupted (this also makes and caches the bed).
     let done = command("whole").output().unwrap();
     assert!(done.status.success(), "{}", text(&done));

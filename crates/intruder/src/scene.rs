@@ -250,14 +250,9 @@ impl ImpactSpec {
 
 /// Names an intruder-law parameter error by its scene path.
 fn intruder_law_error(e: &contact_laws::ParameterError) -> ImpactError {
-    let field = match e.field {
-        "modulus" => "intruder.law.modulus",
-        "alpha" => "intruder.law.alpha",
-        "gamma_n" => "intruder.law.gamma_n",
-        "mu" => "intruder.law.mu",
-        "stiffness_ratio" => "intruder.law.stiffness_ratio",
-        "gamma_t" => "intruder.law.gamma_t",
-        _ => "intruder.law",
-    };
-    invalid(field, e.value, e.allowed)
+    ImpactError::InvalidParameter {
+        field: format!("intruder.law.{}", e.field),
+        value: e.value.to_string(),
+        allowed: e.allowed,
+    }
 }
