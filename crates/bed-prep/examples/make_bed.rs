@@ -62,10 +62,18 @@ fn main() -> Result<(), BedError> {
     let cache = BedCache::default_location();
     let start = Instant::now();
     let progress = |p: &bed_prep::Progress| {
-        if p.step.is_multiple_of(20_000) {
+        if p.step.is_multiple_of(10_000) {
             eprintln!(
-                "  {:?} step {} KE {:.2e} vmax {:.2e} residual {:.2e}",
-                p.phase, p.step, p.kinetic, p.max_speed, p.residual
+                "  {:?} step {} KE {:.2e} vmax {:.2e} residual {:.2e} moving {:.2e} fastest at z {:.1} (top {:.1}) {:.0} s",
+                p.phase,
+                p.step,
+                p.kinetic,
+                p.max_speed,
+                p.residual,
+                p.moving_fraction,
+                p.fastest_height,
+                p.top_height,
+                start.elapsed().as_secs_f64()
             );
         }
     };

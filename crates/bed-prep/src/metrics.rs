@@ -32,6 +32,38 @@ pub fn static_numbers<S: Space, L: ContactLaw<S>>(
     )
 }
 
+/// Where the motion is: the fraction of grains faster than `speed_limit`
+/// (in `sqrt(g d̄)`), the height of the fastest grain's centre and of the
+/// highest centre above the floor, both in `d̄`. Tells a creeping bulk
+/// (many slow grains, fastest deep down) from a few surface grains rolling.
+pub fn motion_numbers<S: Space, L: ContactLaw<S>>(
+    sim: &Simulation<S, L>,
+    g: f64,
+    d_mean: f64,
+    speed_limit: f64,
+) -> (f64, f64, f64) {
+    let p = sim.particles();
+    let limit_sq = speed_limit * speed_limit * g * d_mean;
+    let (mut moving, mut fastest, mut max_v2, mut top) = (0usize, 0.0, -1.0, f64::NEG_INFINITY);
+    for (x, v) in p.positions().iter().zip(p.velocities()) {
+        let v2 = S::norm_squared(v);
+        let z = S::component(x, S::DIM - 1);
+        if v2 > limit_sq {
+            moving += 1;
+        }
+        if v2 > max_v2 {
+            max_v2 = v2;
+            fastest = z;
+        }
+        top = top.max(z);
+    }
+    (
+        moving as f64 / p.len().max(1) as f64,
+        fastest / d_mean,
+        top / d_mean,
+    )
+}
+
 /// Pressure across a horizontal plane, from contacts and from the weight above.
 #[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StressSample {

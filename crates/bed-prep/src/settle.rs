@@ -11,7 +11,7 @@ use dem_core::{Config, Parallelism, Simulation, Space};
 use crate::Bed;
 use crate::error::BedError;
 use crate::generate::{container, initial_grains};
-use crate::metrics::{BedMetrics, static_numbers};
+use crate::metrics::{BedMetrics, motion_numbers, static_numbers};
 use crate::spec::BedSpec;
 
 /// Phases of the protocol, for progress reports.
@@ -42,6 +42,12 @@ pub struct Progress {
     pub max_speed: f64,
     /// Force-balance residual.
     pub residual: f64,
+    /// Fraction of grains faster than the protocol's `speed_threshold`.
+    pub moving_fraction: f64,
+    /// Height of the fastest grain's centre above the floor, in `d̄`.
+    pub fastest_height: f64,
+    /// Height of the highest grain centre above the floor, in `d̄`.
+    pub top_height: f64,
     /// Engine counters (steps, rebuilds, wall time per phase).
     pub engine: dem_core::Stats,
 }
@@ -179,6 +185,7 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
         progress: &mut progress,
         m_mean,
         d_mean,
+        speed_limit: p.speed_threshold,
         steps: 0,
         budget: p.max_steps,
     };
@@ -189,9 +196,12 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
 
     // 2. Damp.
     sim.set_drag(p.drag / t_g(g_prep))?;
-    let ke_limit = 100.0 * p.kinetic_threshold;
+    let f = p.damp_factor;
     run.advance(&mut sim, Phase::Damp, u64::MAX, g_prep, |s| {
-        s.step_count().is_multiple_of(50) && static_numbers(s, g_prep, m_mean, d_mean).0 < ke_limit
+        s.step_count().is_multiple_of(50) && {
+            let (k, v, r) = static_numbers(s, g_prep, m_mean, d_mean);
+            k < f * p.kinetic_threshold && v < f * p.speed_threshold && r < f * p.force_threshold
+        }
     })?;
 
     // 3. Ramp gravity.
@@ -255,6 +265,7 @@ struct Runner<'a, F> {
     progress: &'a mut F,
     m_mean: f64,
     d_mean: f64,
+    speed_limit: f64,
     steps: u64,
     budget: u64,
 }
@@ -271,17 +282,21 @@ impl<F: FnMut(&Progress)> Runner<'_, F> {
         mut stop: impl FnMut(&Simulation<S, L>) -> bool,
     ) -> Result<bool, BedError> {
         let mut stopped = false;
-        let (m, d) = (self.m_mean, self.d_mean);
+        let (m, d, limit) = (self.m_mean, self.d_mean, self.speed_limit);
         let progress = &mut *self.progress;
         let taken = sim.run(count.min(self.budget.saturating_sub(self.steps)), |s| {
             if s.step_count().is_multiple_of(2000) {
                 let (kinetic, max_speed, residual) = static_numbers(s, g, m, d);
+                let (moving_fraction, fastest_height, top_height) = motion_numbers(s, g, d, limit);
                 progress(&Progress {
                     phase,
                     step: s.step_count(),
                     kinetic,
                     max_speed,
                     residual,
+                    moving_fraction,
+                    fastest_height,
+                    top_height,
                     engine: s.stats(),
                 });
             }

@@ -75,8 +75,11 @@ pub enum Placement {
 /// gravity (`prep_gravity` while it applies). Phases:
 /// 1. *fall* under `prep_gravity` (or `gravity`) with no drag, for twice
 ///    the free-fall time of the top of the initial column;
-/// 2. *damp*: background drag `drag / t_g` until the kinetic energy per
-///    grain is below 100 × `kinetic_threshold`;
+/// 2. *damp*: background drag `drag / t_g` until the static criterion of
+///    phase 5 holds with each of its three thresholds multiplied by
+///    `damp_factor` — so the drag stays on until the column has stopped
+///    rearranging, not merely slowed down (a deep frictional column released
+///    while still creeping under drag speeds up again once the drag is gone);
 /// 3. *ramp* (only if `prep_gravity` differs from `gravity`): gravity moves
 ///    linearly to `gravity` over `ramp_time` `t_g`, drag still on (a sudden
 ///    change releases stored elastic energy and can fluidise the bed);
@@ -99,6 +102,9 @@ pub struct Protocol {
     pub ramp_time: f64,
     /// Drag rate during the damp phase, in `1/t_g` (> 0).
     pub drag: f64,
+    /// The damp phase ends when the static criterion holds with its
+    /// thresholds multiplied by this (≥ 1).
+    pub damp_factor: f64,
     /// Kinetic energy per grain, in `m̄ g d̄` (> 0).
     pub kinetic_threshold: f64,
     /// Largest grain speed, in `sqrt(g d̄)` (> 0).
@@ -116,6 +122,7 @@ impl Default for Protocol {
             prep_gravity: None,
             ramp_time: 50.0,
             drag: 2.0,
+            damp_factor: 1.0,
             kinetic_threshold: 1e-8,
             speed_threshold: 1e-3,
             force_threshold: 1e-3,
@@ -320,6 +327,13 @@ impl BedSpec {
         }
         positive("protocol.ramp_time", p.ramp_time)?;
         positive("protocol.drag", p.drag)?;
+        if !(p.damp_factor.is_finite() && p.damp_factor >= 1.0) {
+            return Err(invalid(
+                "protocol.damp_factor",
+                p.damp_factor,
+                "finite and >= 1",
+            ));
+        }
         positive("protocol.kinetic_threshold", p.kinetic_threshold)?;
         positive("protocol.speed_threshold", p.speed_threshold)?;
         positive("protocol.force_threshold", p.force_threshold)?;

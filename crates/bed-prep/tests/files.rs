@@ -277,6 +277,17 @@ fn bad_specs_name_the_field() {
         }),
         "protocol.dt_fraction"
     );
+    // Below 1 the damp phase would demand more than the static criterion.
+    assert_eq!(
+        field(BedSpec {
+            protocol: bed_prep::Protocol {
+                damp_factor: 0.5,
+                ..s.protocol.clone()
+            },
+            ..s.clone()
+        }),
+        "protocol.damp_factor"
+    );
     assert_eq!(
         field(BedSpec {
             dimension: 3,

@@ -9,11 +9,14 @@
 //! `½ dt` and makes an O(γ dt) error in the dissipated energy; the prediction
 //! makes it O(dt²).
 //!
-//! Pass 1 walks the half list by owner in fixed chunks: each owner sums its
-//! own pair and wall forces in list order and writes the reaction on each
-//! partner into a per-pair slot. Pass 2 adds, for each particle, the
-//! reactions of the pairs where it is the partner, in pair order. Every sum
-//! therefore has one fixed order, whatever the thread count.
+//! The force pass walks the half list by owner, slab by slab in three
+//! colours (see [`NeighborList`]): each owner adds its pair and wall forces
+//! onto itself and the reactions straight onto its partners. Slabs of one
+//! colour run in parallel and never touch the same particle; owners reaching
+//! beyond the adjacent slabs run last, alone. Every particle's force is so
+//! summed in one fixed order, whatever the thread count, without a buffer
+//! per pair. The closing pass then moves the new forces into place and
+//! completes the velocities.
 
 use contact_laws::{ContactLaw, PairState, Space, effective_mass, pair_forces, wall_forces};
 use rayon::prelude::*;
@@ -80,179 +83,333 @@ pub(crate) struct State<'a, S: Space> {
     pub mass: &'a [f64],
 }
 
-struct Chunk<'a, S: Space, H> {
+/// The part of an accumulator array one slab may add into: its own
+/// particles and those of the adjacent slabs (`main`, contiguous), plus the
+/// slab across the periodic wrap when there is one (`extra`). Windows of the
+/// slabs of one colour are disjoint, so they are handed out as plain `&mut`
+/// slices and the parallel force pass needs no locks and no `unsafe`.
+struct Window<'a, T> {
+    main_start: usize,
+    main: &'a mut [T],
+    extra_start: usize,
+    extra: &'a mut [T],
+}
+
+impl<'a, T: Copy + core::ops::AddAssign> Window<'a, T> {
+    /// All of `v`.
+    fn whole(v: &'a mut [T]) -> Self {
+        Self {
+            main_start: 0,
+            main: v,
+            extra_start: 0,
+            extra: &mut [],
+        }
+    }
+
+    /// `v[i] += x` (panics if `i` is outside the window: a broken colouring
+    /// can never race, only stop).
+    #[inline(always)]
+    fn add(&mut self, i: usize, x: T) {
+        let k = i.wrapping_sub(self.main_start);
+        if k < self.main.len() {
+            self.main[k] += x;
+        } else {
+            self.extra[i - self.extra_start] += x;
+        }
+    }
+}
+
+/// Splits `v` into the windows of the slabs `colour, colour + 3, …`, in
+/// order; `bounds` are the slab boundaries, `cyclic` whether the first and
+/// last slab are neighbours. An empty `v` (no spin) gives empty windows.
+fn windows<'a, T>(
+    v: &'a mut [T],
+    bounds: &[u32],
+    colour: usize,
+    cyclic: bool,
+) -> Vec<Window<'a, T>> {
+    let slabs = bounds.len() - 1;
+    let at = |s: usize| bounds[s] as usize;
+    let members: Vec<usize> = (colour..slabs).step_by(3).collect();
+    if v.is_empty() {
+        return members
+            .iter()
+            .map(|_| Window {
+                main_start: 0,
+                main: &mut [],
+                extra_start: 0,
+                extra: &mut [],
+            })
+            .collect();
+    }
+    let mut rest = v;
+    let mut rest_start = 0;
+    // The wrapped slab of the first or the last window, split off first.
+    let mut head: &mut [T] = &mut [];
+    let mut tail: &mut [T] = &mut [];
+    if cyclic && slabs >= 3 {
+        if members.first() == Some(&0) {
+            let (r, t) = rest.split_at_mut(at(slabs - 1));
+            (rest, tail) = (r, t);
+        }
+        if members.last() == Some(&(slabs - 1)) {
+            let (h, r) = rest.split_at_mut(at(1));
+            (head, rest) = (h, r);
+            rest_start = at(1);
+        }
+    }
+    let mut out = Vec::with_capacity(members.len());
+    for &s in &members {
+        let lo = at(s.saturating_sub(1));
+        let hi = at((s + 2).min(slabs));
+        let hi = hi.min(rest_start + rest.len());
+        let (_, r) = std::mem::take(&mut rest).split_at_mut(lo - rest_start);
+        let (main, r) = r.split_at_mut(hi - lo);
+        rest = r;
+        rest_start = hi;
+        let (extra_start, extra) = if cyclic && slabs >= 3 && s == 0 {
+            (at(slabs - 1), std::mem::take(&mut tail))
+        } else if cyclic && slabs >= 3 && s == slabs - 1 {
+            (0, std::mem::take(&mut head))
+        } else {
+            (0, &mut [][..])
+        };
+        out.push(Window {
+            main_start: lo,
+            main,
+            extra_start,
+            extra,
+        });
+    }
+    out
+}
+
+/// The history of the owners `owners`, with the index of their first pair
+/// and first wall entry.
+struct Chunk<'a, H> {
     owners: std::ops::Range<usize>,
     pair_start: usize,
     wall_start: usize,
-    force: &'a mut [S::Vector],
-    torque: &'a mut [S::Angular],
-    reaction: &'a mut [S::Vector],
-    reaction_torque: &'a mut [S::Angular],
     history: &'a mut [H],
     wall_history: &'a mut [H],
 }
 
-/// Pass 1: owner forces and per-pair reactions. Returns the overlap peak.
+/// Adds the contact forces of every pair and wall owned by `i` to `i` and
+/// (reactions) to its partners, all of which lie in the windows.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn owner_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
+    law: &L,
+    state: &State<'_, S>,
+    i: usize,
+    list_partners: &[u32],
+    pairs: std::ops::Range<usize>,
+    history: &mut [L::History],
+    wall_ids: &[u32],
+    wall_history: &mut [L::History],
+    walls: &[Wall<S>],
+    periods: Periods,
+    dt: f64,
+    force: &mut Window<'_, S::Vector>,
+    torque: &mut Window<'_, S::Angular>,
+    peak: &mut OverlapPeak,
+) {
+    let rot = L::TANGENTIAL;
+    let xi = state.position[i];
+    let vi = state.velocity[i];
+    let wi = state.angular_velocity[i];
+    let ri = state.radius[i];
+    let mi = state.mass[i];
+    let mut fi = S::zero();
+    let mut ti = S::zero_angular();
+    for (h, &j) in history.iter_mut().zip(&list_partners[pairs]) {
+        let j = j as usize;
+        let mut d = xi - state.position[j];
+        if PERIODIC {
+            d = periods.image::<S>(d);
+        }
+        let rj = state.radius[j];
+        let pair = PairState {
+            separation: d,
+            radii: [ri, rj],
+            velocities: [vi, state.velocity[j]],
+            angular_velocities: if rot {
+                [wi, state.angular_velocity[j]]
+            } else {
+                [S::zero_angular(); 2]
+            },
+            effective_mass: effective_mass(mi, state.mass[j]),
+        };
+        match pair_forces(law, &pair, dt, h) {
+            Some(p) => {
+                fi += p.force;
+                force.add(j, -p.force);
+                if rot {
+                    ti += p.torque_i;
+                    torque.add(j, p.torque_j);
+                }
+                let ratio = p.overlap / (2.0 * ri.min(rj));
+                if ratio > peak.ratio {
+                    *peak = OverlapPeak {
+                        ratio,
+                        i,
+                        j: Some(j),
+                    };
+                }
+            }
+            None => *h = L::History::default(),
+        }
+    }
+    for (h, &w) in wall_history.iter_mut().zip(wall_ids) {
+        let wall = &walls[w as usize];
+        let dist = wall.distance(&xi);
+        match wall_forces(law, &wall.normal, dist, ri, &vi, &wi, mi, dt, h) {
+            Some(w) => {
+                fi += w.force;
+                if rot {
+                    ti += w.torque;
+                }
+                let ratio = w.overlap / (2.0 * ri);
+                if ratio > peak.ratio {
+                    *peak = OverlapPeak { ratio, i, j: None };
+                }
+            }
+            None => *h = L::History::default(),
+        }
+    }
+    force.add(i, fi);
+    if rot {
+        torque.add(i, ti);
+    }
+}
+
+/// The force pass: adds every contact force into `force` and `torque`
+/// (which must hold zeros), the slabs in three colours and then the serial
+/// owners. Returns the overlap peak.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
     law: &L,
     state: &State<'_, S>,
-    owner_force: &mut [S::Vector],
-    owner_torque: &mut [S::Angular],
-    list: &mut NeighborList<S, L::History>,
+    force: &mut [S::Vector],
+    torque: &mut [S::Angular],
+    list: &mut NeighborList<L::History>,
     walls: &[Wall<S>],
     periods: Periods,
     dt: f64,
     pool: &rayon::ThreadPool,
 ) -> OverlapPeak {
-    let n = owner_force.len();
-    let rot = L::TANGENTIAL;
-    // Split every mutable array at the same fixed chunk boundaries.
-    let mut chunks: Vec<Chunk<'_, S, L::History>> = Vec::with_capacity(n.div_ceil(CHUNK));
-    {
-        let (mut f, mut t) = (owner_force, owner_torque);
-        let mut r = list.reaction.as_mut_slice();
-        let mut rt = list.reaction_torque.as_mut_slice();
-        let mut h = list.history.as_mut_slice();
-        let mut wh = list.wall_history.as_mut_slice();
-        let mut a = 0;
-        while a < n {
-            let b = (a + CHUNK).min(n);
-            let (pa, pb) = (list.offsets[a] as usize, list.offsets[b] as usize);
-            let (wa, wb) = (list.wall_offsets[a] as usize, list.wall_offsets[b] as usize);
-            let (f1, f2) = std::mem::take(&mut f).split_at_mut(b - a);
-            let (t1, t2) = std::mem::take(&mut t).split_at_mut(if rot { b - a } else { 0 });
-            let (r1, r2) = std::mem::take(&mut r).split_at_mut(pb - pa);
-            let (rt1, rt2) = std::mem::take(&mut rt).split_at_mut(if rot { pb - pa } else { 0 });
-            let (h1, h2) = std::mem::take(&mut h).split_at_mut(pb - pa);
-            let (wh1, wh2) = std::mem::take(&mut wh).split_at_mut(wb - wa);
-            chunks.push(Chunk {
-                owners: a..b,
-                pair_start: pa,
-                wall_start: wa,
-                force: f1,
-                torque: t1,
-                reaction: r1,
-                reaction_torque: rt1,
-                history: h1,
-                wall_history: wh1,
-            });
-            (f, t, r, rt, h, wh) = (f2, t2, r2, rt2, h2, wh2);
-            a = b;
-        }
-    }
+    let n = force.len();
+    let bounds = &list.slab_bounds;
     let offsets = &list.offsets;
     let partners = &list.partners;
     let wall_offsets = &list.wall_offsets;
     let wall_ids = &list.wall_ids;
-    pool.install(|| {
-        chunks
-            .into_par_iter()
-            .map(|c| {
-                let mut peak = OverlapPeak::NONE;
-                for i in c.owners.clone() {
-                    let li = i - c.owners.start;
-                    let xi = state.position[i];
-                    let vi = state.velocity[i];
-                    let wi = state.angular_velocity[i];
-                    let ri = state.radius[i];
-                    let mi = state.mass[i];
-                    let mut fi = S::zero();
-                    let mut ti = S::zero_angular();
-                    for k in offsets[i] as usize..offsets[i + 1] as usize {
-                        let lk = k - c.pair_start;
-                        let j = partners[k] as usize;
-                        let mut d = xi - state.position[j];
-                        if PERIODIC {
-                            d = periods.image::<S>(d);
+    let serial = &list.serial;
+    debug_assert_eq!(*bounds.last().unwrap_or(&0) as usize, n);
+    let cyclic = list.slab_cyclic;
+    // Each slab's history, split at the slab boundaries, sorted by colour.
+    let mut colours: [Vec<Chunk<'_, L::History>>; 3] = Default::default();
+    {
+        let mut h = list.history.as_mut_slice();
+        let mut wh = list.wall_history.as_mut_slice();
+        for (s, w) in bounds.windows(2).enumerate() {
+            let (a, b) = (w[0] as usize, w[1] as usize);
+            let (pa, pb) = (offsets[a] as usize, offsets[b] as usize);
+            let (wa, wb) = (wall_offsets[a] as usize, wall_offsets[b] as usize);
+            let (h1, h2) = std::mem::take(&mut h).split_at_mut(pb - pa);
+            let (wh1, wh2) = std::mem::take(&mut wh).split_at_mut(wb - wa);
+            colours[s % 3].push(Chunk {
+                owners: a..b,
+                pair_start: pa,
+                wall_start: wa,
+                history: h1,
+                wall_history: wh1,
+            });
+            (h, wh) = (h2, wh2);
+        }
+    }
+    // One `install` for the three colours: each would otherwise cost a
+    // wake-up of the pool (measurable at one thread).
+    let mut peak = pool.install(|| {
+        let mut peak = OverlapPeak::NONE;
+        for (colour, chunks) in colours.into_iter().enumerate() {
+            let fw = windows(&mut *force, bounds, colour, cyclic);
+            let tw = windows(&mut *torque, bounds, colour, cyclic);
+            let p = chunks
+                .into_par_iter()
+                .zip(fw)
+                .zip(tw)
+                .map(|((c, mut fw), mut tw)| {
+                    let mut peak = OverlapPeak::NONE;
+                    // Serial owners of this slab are skipped here.
+                    let mut next = serial.partition_point(|&o| (o as usize) < c.owners.start);
+                    for i in c.owners.clone() {
+                        if serial.get(next) == Some(&(i as u32)) {
+                            next += 1;
+                            continue;
                         }
-                        let rj = state.radius[j];
-                        let pair = PairState {
-                            separation: d,
-                            radii: [ri, rj],
-                            velocities: [vi, state.velocity[j]],
-                            angular_velocities: if rot {
-                                [wi, state.angular_velocity[j]]
-                            } else {
-                                [S::zero_angular(); 2]
-                            },
-                            effective_mass: effective_mass(mi, state.mass[j]),
-                        };
-                        match pair_forces(law, &pair, dt, &mut c.history[lk]) {
-                            Some(p) => {
-                                fi += p.force;
-                                c.reaction[lk] = -p.force;
-                                if rot {
-                                    ti += p.torque_i;
-                                    c.reaction_torque[lk] = p.torque_j;
-                                }
-                                let ratio = p.overlap / (2.0 * ri.min(rj));
-                                if ratio > peak.ratio {
-                                    peak = OverlapPeak {
-                                        ratio,
-                                        i,
-                                        j: Some(j),
-                                    };
-                                }
-                            }
-                            None => {
-                                c.history[lk] = L::History::default();
-                                c.reaction[lk] = S::zero();
-                                if rot {
-                                    c.reaction_torque[lk] = S::zero_angular();
-                                }
-                            }
-                        }
-                    }
-                    for k in wall_offsets[i] as usize..wall_offsets[i + 1] as usize {
-                        let lk = k - c.wall_start;
-                        let wall = &walls[wall_ids[k] as usize];
-                        let dist = wall.distance(&xi);
-                        match wall_forces(
+                        let pairs = offsets[i] as usize..offsets[i + 1] as usize;
+                        let wpairs = wall_offsets[i] as usize..wall_offsets[i + 1] as usize;
+                        owner_pass::<S, L, PERIODIC>(
                             law,
-                            &wall.normal,
-                            dist,
-                            ri,
-                            &vi,
-                            &wi,
-                            mi,
+                            state,
+                            i,
+                            partners,
+                            pairs.clone(),
+                            &mut c.history[pairs.start - c.pair_start..pairs.end - c.pair_start],
+                            &wall_ids[wpairs.clone()],
+                            &mut c.wall_history
+                                [wpairs.start - c.wall_start..wpairs.end - c.wall_start],
+                            walls,
+                            periods,
                             dt,
-                            &mut c.wall_history[lk],
-                        ) {
-                            Some(w) => {
-                                fi += w.force;
-                                if rot {
-                                    ti += w.torque;
-                                }
-                                let ratio = w.overlap / (2.0 * ri);
-                                if ratio > peak.ratio {
-                                    peak = OverlapPeak { ratio, i, j: None };
-                                }
-                            }
-                            None => c.wall_history[lk] = L::History::default(),
-                        }
+                            &mut fw,
+                            &mut tw,
+                            &mut peak,
+                        );
                     }
-                    c.force[li] = fi;
-                    if rot {
-                        c.torque[li] = ti;
-                    }
-                }
-                peak
-            })
-            .reduce(|| OverlapPeak::NONE, OverlapPeak::max)
-    })
+                    peak
+                })
+                .reduce(|| OverlapPeak::NONE, OverlapPeak::max);
+            peak = peak.max(p);
+        }
+        peak
+    });
+    // The serial owners, one at a time, in index order, over whole arrays.
+    let (mut fw, mut tw) = (Window::whole(force), Window::whole(torque));
+    for &i in serial {
+        let i = i as usize;
+        let pairs = offsets[i] as usize..offsets[i + 1] as usize;
+        let wpairs = wall_offsets[i] as usize..wall_offsets[i + 1] as usize;
+        owner_pass::<S, L, PERIODIC>(
+            law,
+            state,
+            i,
+            partners,
+            pairs.clone(),
+            &mut list.history[pairs],
+            &wall_ids[wpairs.clone()],
+            &mut list.wall_history[wpairs],
+            walls,
+            periods,
+            dt,
+            &mut fw,
+            &mut tw,
+            &mut peak,
+        );
+    }
+    peak
 }
 
-/// Pass 2: total force = owner sum + reactions (in pair order); then, if
-/// `kick`, the velocity completion `v = ṽ + ½ dt (F_new − F_old)/m` (and the
-/// same for spin). Returns the first particle whose force or velocity is not
-/// finite.
+/// The closing pass: moves the new forces (`new_force`, summed by the force
+/// pass) into `force`, resetting `new_force` to zero; then, if `kick`, the
+/// velocity completion `v = ṽ + ½ dt (F_new − F_old)/m` (and the same for
+/// spin). Returns the first particle whose force or velocity is not finite.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn gather_pass<S: Space, H: Send + Sync>(
+pub(crate) fn kick_pass<S: Space>(
     rot: bool,
-    list: &NeighborList<S, H>,
-    owner_force: &[S::Vector],
-    owner_torque: &[S::Angular],
+    new_force: &mut [S::Vector],
+    new_torque: &mut [S::Angular],
     force: &mut [S::Vector],
     torque: &mut [S::Angular],
     velocity: &mut [S::Vector],
@@ -263,51 +420,58 @@ pub(crate) fn gather_pass<S: Space, H: Send + Sync>(
     kick: bool,
     pool: &rayon::ThreadPool,
 ) -> Option<usize> {
-    let ro = &list.reverse_offsets;
-    let rev = &list.reverse;
-    let reaction = &list.reaction;
-    let reaction_torque = &list.reaction_torque;
     pool.install(|| {
-        force
+        let bad_force = force
             .par_chunks_mut(CHUNK)
-            .zip(torque.par_chunks_mut(CHUNK))
             .zip(velocity.par_chunks_mut(CHUNK))
-            .zip(angular_velocity.par_chunks_mut(CHUNK))
+            .zip(new_force.par_chunks_mut(CHUNK))
             .enumerate()
-            .filter_map(|(c, (((f, t), v), w))| {
+            .filter_map(|(c, ((f, v), nf))| {
                 let base = c * CHUNK;
                 let mut bad = None;
                 for li in 0..f.len() {
                     let i = base + li;
-                    let pairs = &rev[ro[i] as usize..ro[i + 1] as usize];
-                    let mut fi = owner_force[i];
-                    for &k in pairs {
-                        fi += reaction[k as usize];
-                    }
+                    let fi = std::mem::replace(&mut nf[li], S::zero());
                     if kick {
                         v[li] += (fi - f[li]) * (inv_mass[i] * half_dt);
                     }
                     f[li] = fi;
-                    if rot {
-                        let mut ti = owner_torque[i];
-                        for &k in pairs {
-                            ti += reaction_torque[k as usize];
-                        }
-                        if kick {
-                            w[li] += (ti - t[li]) * (inv_inertia[i] * half_dt);
-                        }
-                        t[li] = ti;
-                        if bad.is_none() && !S::angular_is_finite(&w[li]) {
-                            bad = Some(i);
-                        }
-                    }
                     if bad.is_none() && !(S::is_finite(&fi) && S::is_finite(&v[li])) {
                         bad = Some(i);
                     }
                 }
                 bad
             })
-            .min()
+            .min();
+        if !rot {
+            return bad_force;
+        }
+        let bad_spin = torque
+            .par_chunks_mut(CHUNK)
+            .zip(angular_velocity.par_chunks_mut(CHUNK))
+            .zip(new_torque.par_chunks_mut(CHUNK))
+            .enumerate()
+            .filter_map(|(c, ((t, w), nt))| {
+                let base = c * CHUNK;
+                let mut bad = None;
+                for li in 0..t.len() {
+                    let i = base + li;
+                    let ti = std::mem::replace(&mut nt[li], S::zero_angular());
+                    if kick {
+                        w[li] += (ti - t[li]) * (inv_inertia[i] * half_dt);
+                    }
+                    t[li] = ti;
+                    if bad.is_none() && !S::angular_is_finite(&w[li]) {
+                        bad = Some(i);
+                    }
+                }
+                bad
+            })
+            .min();
+        match (bad_force, bad_spin) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }
     })
 }
 

@@ -8,9 +8,16 @@
 //! orientation — and its history — however the particles are re-sorted.
 //! Cells are sized for the grains; a large body scans as many cells as its
 //! own reach needs, so an intruder ten grains wide does not make every
-//! grain's neighbourhood a hundred times larger. A transposed list (pairs by partner) lets the
-//! reaction forces be gathered per particle in a fixed order, which keeps the
-//! force sums independent of the thread count.
+//! grain's neighbourhood a hundred times larger.
+//!
+//! The sorted particles are also cut into *slabs*: runs of whole cell layers
+//! along the slowest grid axis (z in 3D, y in 2D). A grain's partners lie in
+//! its own slab or the next one either side, so slabs three apart never
+//! touch the same particle: the force pass runs the slabs in three colours,
+//! each colour in parallel, adding every reaction straight onto the partner.
+//! Owners whose partners reach further (large bodies) are listed apart and
+//! run last, one at a time. Each particle's force is thus summed in one fixed
+//! order whatever the thread count, with no per-pair reaction buffer.
 
 use contact_laws::Space;
 use rayon::prelude::*;
@@ -151,22 +158,23 @@ impl Grid {
     }
 }
 
-/// The half neighbour list with its history, reverse index and the wall list.
+/// The half neighbour list with its history, its slabs and the wall list.
 #[derive(Clone, Debug)]
-pub(crate) struct NeighborList<S: Space, H> {
+pub(crate) struct NeighborList<H> {
     /// Pairs of owner `i` are `offsets[i]..offsets[i+1]`.
     pub offsets: Vec<u32>,
     /// Partner index of each pair.
     pub partners: Vec<u32>,
     /// Contact history of each pair (oriented owner → partner).
     pub history: Vec<H>,
-    /// Pairs in which particle `j` is the partner: `reverse[reverse_offsets[j]..]`.
-    pub reverse_offsets: Vec<u32>,
-    pub reverse: Vec<u32>,
-    /// Reaction force on the partner, per pair (written by the force pass).
-    pub reaction: Vec<S::Vector>,
-    /// Reaction torque on the partner, per pair (empty without rotation).
-    pub reaction_torque: Vec<S::Angular>,
+    /// Slab `s` holds the particles `slab_bounds[s]..slab_bounds[s + 1]`.
+    pub slab_bounds: Vec<u32>,
+    /// Whether the first and last slabs are neighbours (a periodic slab axis
+    /// with at least three slabs; their number is then a multiple of 3).
+    pub slab_cyclic: bool,
+    /// Owners with a partner outside their own and the adjacent slabs, in
+    /// increasing order: run one at a time after the slabs.
+    pub serial: Vec<u32>,
     /// Wall candidates of particle `i`: `wall_ids[wall_offsets[i]..]`.
     pub wall_offsets: Vec<u32>,
     pub wall_ids: Vec<u32>,
@@ -175,16 +183,15 @@ pub(crate) struct NeighborList<S: Space, H> {
     pub rebuilds: u64,
 }
 
-impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
+impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
     pub fn empty() -> Self {
         Self {
             offsets: vec![0],
             partners: Vec::new(),
             history: Vec::new(),
-            reverse_offsets: vec![0],
-            reverse: Vec::new(),
-            reaction: Vec::new(),
-            reaction_torque: Vec::new(),
+            slab_bounds: vec![0, 0],
+            slab_cyclic: false,
+            serial: Vec::new(),
             wall_offsets: vec![0],
             wall_ids: Vec::new(),
             wall_history: Vec::new(),
@@ -194,12 +201,11 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
 
     /// Re-sorts `particles` by cell and rebuilds every list, carrying the
     /// history of pairs that persist.
-    pub fn rebuild(
+    pub fn rebuild<S: Space>(
         &mut self,
         particles: &mut Particles<S>,
         domain: &Domain<S>,
         skin: f64,
-        rotational: bool,
         pool: &rayon::ThreadPool,
     ) -> Result<(), DemError> {
         let n = particles.len();
@@ -269,6 +275,32 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
         particles.permute(&order);
         let sorted_cell: Vec<u32> = order.iter().map(|&o| cell[o as usize]).collect();
 
+        // Slabs: whole cell layers along the slowest axis, as many as there
+        // are layers (a multiple of 3 if that axis is periodic, so that the
+        // wrap-around keeps slabs of one colour apart).
+        let axis = S::DIM - 1;
+        let layer_cells: usize = grid.n[..axis].iter().product();
+        let layers = grid.n[axis];
+        let slab_cyclic = grid.periodic[axis] && layers >= 3;
+        let slabs = if slab_cyclic {
+            3 * (layers / 3)
+        } else {
+            layers
+        };
+        let slab_of_layer: Vec<u32> = (0..layers).map(|l| (l * slabs / layers) as u32).collect();
+        let mut slab_bounds = Vec::with_capacity(slabs + 1);
+        for s in 0..slabs {
+            // First layer of slab s: the least l with l·slabs/layers = s.
+            let l = (s * layers).div_ceil(slabs);
+            slab_bounds.push(start[l * layer_cells]);
+        }
+        slab_bounds.push(n as u32);
+        let slab_of = |i: usize| slab_of_layer[sorted_cell[i] as usize / layer_cells];
+        let adjacent = |a: u32, b: u32| {
+            let d = a.abs_diff(b);
+            d <= 1 || (slab_cyclic && d == slabs as u32 - 1)
+        };
+
         // Pairs, owner = lower id, found in parallel over fixed chunks.
         let pos = &particles.position;
         let rad = &particles.radius;
@@ -298,7 +330,7 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
             }
             d
         };
-        type Built = (Vec<u32>, Vec<u32>, Vec<u32>, Vec<u32>);
+        type Built = (Vec<u32>, Vec<u32>, Vec<u32>, Vec<u32>, Vec<u32>);
         let built: Vec<Built> = pool.install(|| {
             (0..chunks)
                 .into_par_iter()
@@ -311,6 +343,7 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
                     let mut runs: Vec<(usize, usize)> = Vec::with_capacity(27);
                     let mut wall_counts = Vec::with_capacity(b - a);
                     let mut wall_ids = Vec::new();
+                    let mut serial = Vec::new();
                     for i in a..b {
                         // Walls: candidates within r + skin of the plane.
                         let before = wall_ids.len();
@@ -364,8 +397,16 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
                         }
                         partners[first..].sort_unstable();
                         counts.push((partners.len() - first) as u32);
+                        let si = slab_of(i);
+                        if large[i]
+                            || partners[first..]
+                                .iter()
+                                .any(|&j| !adjacent(si, slab_of(j as usize)))
+                        {
+                            serial.push(i as u32);
+                        }
                     }
-                    (counts, partners, wall_counts, wall_ids)
+                    (counts, partners, wall_counts, wall_ids, serial)
                 })
                 .collect()
         });
@@ -375,7 +416,9 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
         let mut wall_offsets = Vec::with_capacity(n + 1);
         wall_offsets.push(0u32);
         let mut wall_ids = Vec::new();
-        for (counts, p, wcounts, w) in built {
+        let mut serial = Vec::new();
+        for (counts, p, wcounts, w, ser) in built {
+            serial.extend_from_slice(&ser);
             for cnt in counts {
                 offsets.push(offsets.last().copied().unwrap_or(0) + cnt);
             }
@@ -456,32 +499,12 @@ impl<S: Space, H: Copy + Default + PartialEq + Send + Sync> NeighborList<S, H> {
                 (history, wall_history)
             }
         };
-        // Transposed list: pairs by partner, in pair order.
-        let mut reverse_offsets = vec![0u32; n + 1];
-        for &j in &partners {
-            reverse_offsets[j as usize + 1] += 1;
-        }
-        for j in 0..n {
-            reverse_offsets[j + 1] += reverse_offsets[j];
-        }
-        let mut fill = reverse_offsets.clone();
-        let mut reverse = vec![0u32; npairs];
-        for (k, &j) in partners.iter().enumerate() {
-            reverse[fill[j as usize] as usize] = k as u32;
-            fill[j as usize] += 1;
-        }
-
-        self.reaction.clear();
-        self.reaction.resize(npairs, S::zero());
-        self.reaction_torque.clear();
-        if rotational {
-            self.reaction_torque.resize(npairs, S::zero_angular());
-        }
         self.offsets = offsets;
         self.partners = partners;
         self.history = history;
-        self.reverse_offsets = reverse_offsets;
-        self.reverse = reverse;
+        self.slab_bounds = slab_bounds;
+        self.slab_cyclic = slab_cyclic;
+        self.serial = serial;
         self.wall_offsets = wall_offsets;
         self.wall_ids = wall_ids;
         self.wall_history = wall_history;
@@ -542,10 +565,10 @@ mod tests {
             p.push(x, Vec3::zeros(), 0.5, 1.0).unwrap();
         }
         let domain = Domain::open().with_wall(Wall::<Dim3>::axis(2, 0.0, true).unwrap());
-        let mut list = NeighborList::<Dim3, (u32, u32)>::empty();
-        list.rebuild(&mut p, &domain, 0.3, false, &pool).unwrap();
+        let mut list = NeighborList::<(u32, u32)>::empty();
+        list.rebuild(&mut p, &domain, 0.3, &pool).unwrap();
         // Tag every pair and wall entry with its ids.
-        let tag = |list: &mut NeighborList<Dim3, (u32, u32)>, p: &Particles<Dim3>| {
+        let tag = |list: &mut NeighborList<(u32, u32)>, p: &Particles<Dim3>| {
             for i in 0..p.len() {
                 for k in list.offsets[i] as usize..list.offsets[i + 1] as usize {
                     list.history[k] = (p.id[i], p.id[list.partners[k] as usize]);
@@ -562,7 +585,7 @@ mod tests {
             for x in p.position.iter_mut() {
                 *x += Vec3::new(0.2 * rnd(), 0.2 * rnd(), 0.2 * rnd());
             }
-            list.rebuild(&mut p, &domain, 0.3, false, &pool).unwrap();
+            list.rebuild(&mut p, &domain, 0.3, &pool).unwrap();
             let (mut carried, mut fresh) = (0, 0);
             for i in 0..p.len() {
                 assert!(list.offsets[i + 1] >= list.offsets[i]);
@@ -595,18 +618,24 @@ mod tests {
             );
             tag(&mut list, &p);
         }
-        // The reverse index lists each pair once, under its partner.
-        let mut seen = vec![false; list.partners.len()];
-        for j in 0..p.len() {
-            for &k in &list.reverse
-                [list.reverse_offsets[j] as usize..list.reverse_offsets[j + 1] as usize]
-            {
-                assert_eq!(list.partners[k as usize] as usize, j);
-                assert!(!seen[k as usize]);
-                seen[k as usize] = true;
+        // The slabs cover the particles in order, and every owner not run
+        // apart has its partners in its own or an adjacent slab.
+        let b = &list.slab_bounds;
+        assert_eq!((b[0], *b.last().unwrap()), (0, p.len() as u32));
+        assert!(b.windows(2).all(|w| w[0] <= w[1]));
+        assert!(b.len() > 4, "{} slabs", b.len() - 1);
+        let slab = |i: usize| b.partition_point(|&x| x as usize <= i) - 1;
+        for i in 0..p.len() {
+            if list.serial.binary_search(&(i as u32)).is_ok() {
+                continue;
+            }
+            for k in list.offsets[i] as usize..list.offsets[i + 1] as usize {
+                let j = list.partners[k] as usize;
+                assert!(slab(i).abs_diff(slab(j)) <= 1, "{i} {j}");
             }
         }
-        assert!(seen.iter().all(|&s| s));
+        // Equal grains here: no owner needs to run apart.
+        assert!(list.serial.is_empty());
         // Particles are sorted by cell: ids map back to indices.
         for (i, &id) in p.id.iter().enumerate() {
             assert_eq!(p.index[id as usize] as usize, i);

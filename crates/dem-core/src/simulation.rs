@@ -7,7 +7,7 @@ use contact_laws::{ContactLaw, Space};
 
 use crate::domain::Domain;
 use crate::error::{DemError, check_positive, invalid};
-use crate::forces::{OverlapPeak, Periods, State, drift_pass, gather_pass, pair_pass};
+use crate::forces::{OverlapPeak, Periods, State, drift_pass, kick_pass, pair_pass};
 use crate::neighbor::NeighborList;
 use crate::parallel::Parallelism;
 use crate::particles::Particles;
@@ -107,9 +107,9 @@ pub struct Stats {
 pub struct PhaseTimes {
     /// Neighbour-list rebuilds (binning, sorting, pair search, history carry-over).
     pub neighbor: Duration,
-    /// The pair pass: contact forces of each owner and the per-pair reactions.
+    /// The force pass: contact forces of each owner and their reactions.
     pub pair: Duration,
-    /// The gather pass: reactions summed per particle, closing half kick.
+    /// The closing pass: new forces into place, closing half kick.
     pub gather: Duration,
     /// The opening half kick and drift, with the displacement check.
     pub drift: Duration,
@@ -144,7 +144,7 @@ pub struct Simulation<S: Space, L: ContactLaw<S>> {
     domain: Domain<S>,
     config: Config<S>,
     pool: rayon::ThreadPool,
-    list: NeighborList<S, L::History>,
+    list: NeighborList<L::History>,
     reference: Vec<S::Vector>,
     periods: Periods,
     step: u64,
@@ -153,8 +153,8 @@ pub struct Simulation<S: Space, L: ContactLaw<S>> {
     /// Set when the list must be rebuilt before the next force evaluation.
     stale: bool,
     /// Owner-summed forces and torques of the force pass (scratch).
-    owner_force: Vec<S::Vector>,
-    owner_torque: Vec<S::Angular>,
+    new_force: Vec<S::Vector>,
+    new_torque: Vec<S::Angular>,
     times: PhaseTimes,
 }
 
@@ -191,8 +191,8 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             time: 0.0,
             max_overlap_ratio: 0.0,
             stale: false,
-            owner_force: Vec::new(),
-            owner_torque: Vec::new(),
+            new_force: Vec::new(),
+            new_torque: Vec::new(),
             times: PhaseTimes::default(),
         };
         sim.rebuild()?;
@@ -288,7 +288,6 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             &mut self.particles,
             &self.domain,
             self.config.skin,
-            L::TANGENTIAL,
             &self.pool,
         )?;
         self.reference.clone_from(&self.particles.position);
@@ -300,8 +299,8 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
     /// half kick.
     fn evaluate_forces(&mut self, kick: bool) -> Result<(), DemError> {
         let p = &mut self.particles;
-        self.owner_force.resize(p.len(), S::zero());
-        self.owner_torque
+        self.new_force.resize(p.len(), S::zero());
+        self.new_torque
             .resize(if L::TANGENTIAL { p.len() } else { 0 }, S::zero_angular());
         let state = State {
             position: &p.position,
@@ -315,8 +314,8 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             pair_pass::<S, L, true>(
                 &self.law,
                 &state,
-                &mut self.owner_force,
-                &mut self.owner_torque,
+                &mut self.new_force,
+                &mut self.new_torque,
                 &mut self.list,
                 &self.domain.walls,
                 self.periods,
@@ -327,8 +326,8 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             pair_pass::<S, L, false>(
                 &self.law,
                 &state,
-                &mut self.owner_force,
-                &mut self.owner_torque,
+                &mut self.new_force,
+                &mut self.new_torque,
                 &mut self.list,
                 &self.domain.walls,
                 self.periods,
@@ -338,11 +337,10 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
         };
         let gathered = Instant::now();
         self.times.pair += gathered - start;
-        let bad = gather_pass(
+        let bad = kick_pass::<S>(
             L::TANGENTIAL,
-            &self.list,
-            &self.owner_force,
-            &self.owner_torque,
+            &mut self.new_force,
+            &mut self.new_torque,
             &mut p.force,
             &mut p.torque,
             &mut p.velocity,
@@ -596,12 +594,43 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
         for k in l.offsets[index] as usize..l.offsets[index + 1] as usize {
             c += touching(index, l.partners[k] as usize) as usize;
         }
-        for &k in
-            &l.reverse[l.reverse_offsets[index] as usize..l.reverse_offsets[index + 1] as usize]
-        {
-            // The owner of pair k: the particle whose row holds it.
-            let owner = l.offsets.partition_point(|&o| o as usize <= k as usize) - 1;
-            c += touching(index, owner) as usize;
+        // Owners of pairs with partner `index`: in its own or an adjacent
+        // slab, or among the serial owners.
+        let b = &l.slab_bounds;
+        let slabs = b.len() - 1;
+        let s = b.partition_point(|&x| x as usize <= index) - 1;
+        let mut near: Vec<usize> = vec![s];
+        if s > 0 {
+            near.push(s - 1);
+        } else if l.slab_cyclic {
+            near.push(slabs - 1);
+        }
+        if s + 1 < slabs {
+            near.push(s + 1);
+        } else if l.slab_cyclic {
+            near.push(0);
+        }
+        near.sort_unstable();
+        near.dedup();
+        let in_near = |o: usize| {
+            near.iter()
+                .any(|&t| (b[t] as usize..b[t + 1] as usize).contains(&o))
+        };
+        let owners = near
+            .iter()
+            .flat_map(|&t| b[t] as usize..b[t + 1] as usize)
+            .chain(
+                l.serial
+                    .iter()
+                    .map(|&o| o as usize)
+                    .filter(|&o| !in_near(o)),
+            );
+        for owner in owners {
+            for k in l.offsets[owner] as usize..l.offsets[owner + 1] as usize {
+                if l.partners[k] as usize == index {
+                    c += touching(index, owner) as usize;
+                }
+            }
         }
         for k in l.wall_offsets[index] as usize..l.wall_offsets[index + 1] as usize {
             let wall = &self.domain.walls[l.wall_ids[k] as usize];

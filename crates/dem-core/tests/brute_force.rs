@@ -275,3 +275,89 @@ fn a_large_intruder_is_tracked_through_rebuilds() {
         "the intruder never reached the grains (v_y = {vy})"
     );
 }
+
+/// Touching bodies of each particle, over every pair (minimum image).
+fn brute_contact_counts<S: Space>(p: &Particles<S>, dom: &Domain<S>) -> Vec<usize> {
+    let (x, r) = (p.positions(), p.radii());
+    let mut c = vec![0; p.len()];
+    for i in 0..p.len() {
+        for j in i + 1..p.len() {
+            let d = dom.separation(&x[i], &x[j]);
+            if S::norm_squared(&d) < (r[i] + r[j]).powi(2) {
+                c[i] += 1;
+                c[j] += 1;
+            }
+        }
+        c[i] += dom
+            .walls()
+            .iter()
+            .filter(|w| w.distance(&x[i]) < r[i])
+            .count();
+    }
+    c
+}
+
+#[test]
+fn fully_periodic_boxes_match_brute_force_at_every_slab_count() {
+    // Periodic along the vertical axis too: the force pass's slabs (cell
+    // layers along that axis) wrap around, so their number is cut to a
+    // multiple of 3. Heights from 3 to 8 cell layers (cells ≥ 1.7 wide)
+    // cover one slab per colour, the wrap with spare layers, and several
+    // slabs per colour; a large body (owner of all its pairs, run apart)
+    // straddles the wrap where the box is tall enough for it.
+    let law = Contact::new(
+        Hertzian::new(1.0e3).unwrap(),
+        Viscous::new(3.0).unwrap(),
+        CundallStrack::new(0.5).unwrap(),
+    );
+    for (h, seed) in [(5.2, 21), (6.9, 22), (8.6, 23), (10.3, 24), (15.0, 25)] {
+        let w = 8.0;
+        let mut dom = Domain::<Dim3>::open();
+        for a in 0..3 {
+            dom = dom
+                .with_periodic(a, 0.0, if a == 2 { h } else { w })
+                .unwrap();
+        }
+        let mut p = random_grains::<Dim3>((w * w * h * 0.9) as usize, w, h, seed);
+        if h > 6.0 {
+            p.push(
+                dem_core::Vec3::new(3.0, 3.0, 0.2),
+                dem_core::Vec3::new(0.0, 0.0, -1.0),
+                1.5,
+                30.0,
+            )
+            .unwrap();
+        }
+        let mut rng = Pcg64::seed_from_u64(seed);
+        for s in p.angular_velocities_mut() {
+            *s = dem_core::Vec3::new(
+                rng.random_range(-2.0..2.0),
+                rng.random_range(-2.0..2.0),
+                rng.random_range(-2.0..2.0),
+            );
+        }
+        let mut bits = None;
+        for threads in [1, 3] {
+            let mut cfg = Config::<Dim3>::new(1e-3)
+                .with_skin(0.2)
+                .with_parallelism(Parallelism::Threads(threads));
+            cfg.max_overlap_ratio = 10.0;
+            let sim = Simulation::new(p.clone(), law, dom.clone(), cfg).unwrap();
+            compare(&sim);
+            let counts = brute_contact_counts(sim.particles(), sim.domain());
+            for (i, &c) in counts.iter().enumerate() {
+                assert_eq!(sim.contacts_of(i), c, "h = {h}: particle {i}");
+            }
+            let f: Vec<u64> = sim
+                .particles()
+                .forces()
+                .iter()
+                .flat_map(|v| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
+                .collect();
+            match &bits {
+                None => bits = Some(f),
+                Some(b) => assert!(b == &f, "h = {h}: 3 threads differ from 1"),
+            }
+        }
+    }
+}
