@@ -122,8 +122,11 @@ impl Grid {
     }
 
     /// Linear indices of the cells within `reach` cells of `c` along each
-    /// axis (3^D cells for `reach = 1`), including `c`, without repeats.
-    fn neighbours<S: Space>(&self, c: [usize; 3], reach: i64, out: &mut Vec<usize>) {
+    /// axis (3^D cells for `reach = 1`), including `c`, without repeats, each
+    /// with the periods it was reached across along each axis (−1, 0 or 1;
+    /// meaningful for `reach = 1`, where no cell repeats since periodic axes
+    /// have at least 3 cells).
+    fn neighbours<S: Space>(&self, c: [usize; 3], reach: i64, out: &mut Vec<(usize, [i8; 3])>) {
         out.clear();
         let range = |k: usize| -> std::ops::RangeInclusive<i64> {
             if k < S::DIM { -reach..=reach } else { 0..=0 }
@@ -132,12 +135,14 @@ impl Grid {
             for dy in range(1) {
                 for dx in range(0) {
                     let mut nc = [0usize; 3];
+                    let mut wrap = [0i8; 3];
                     let mut ok = true;
                     for (k, d) in [dx, dy, dz].into_iter().enumerate() {
                         let v = c[k] as i64 + d;
                         let n = self.n[k] as i64;
                         if self.periodic[k] {
                             nc[k] = v.rem_euclid(n) as usize;
+                            wrap[k] = v.div_euclid(n).clamp(-1, 1) as i8;
                         } else if v < 0 || v >= n {
                             ok = false;
                         } else {
@@ -145,15 +150,24 @@ impl Grid {
                         }
                     }
                     if ok {
-                        out.push(self.linear(nc));
+                        out.push((self.linear(nc), wrap));
                     }
                 }
             }
         }
+        out.sort_unstable_by_key(|&(cell, _)| cell);
         if reach > 1 {
             // A wide reach can wrap onto the same periodic cell twice.
-            out.sort_unstable();
-            out.dedup();
+            out.dedup_by_key(|&mut (cell, _)| cell);
+        }
+    }
+
+    /// Length of periodic axis `k` (the grid spans exactly one period).
+    fn period(&self, k: usize) -> f64 {
+        if self.periodic[k] {
+            self.n[k] as f64 / self.inv_width[k]
+        } else {
+            0.0
         }
     }
 }
@@ -263,10 +277,14 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
         // Keep what is needed to carry history (nothing for zero-size history).
         let carry = std::mem::size_of::<H>() > 0;
         let old = carry.then(|| OldLists {
-            ids: particles.id.clone(),
+            // Partners by id, so that the carry-over compares ids in one
+            // contiguous row instead of chasing an index per comparison.
+            partner_ids: {
+                let ids = &particles.id;
+                pool.install(|| self.partners.par_iter().map(|&j| ids[j as usize]).collect())
+            },
             local_of_id: particles.index.clone(),
             offsets: std::mem::take(&mut self.offsets),
-            partners: std::mem::take(&mut self.partners),
             history: std::mem::take(&mut self.history),
             wall_offsets: std::mem::take(&mut self.wall_offsets),
             wall_ids: std::mem::take(&mut self.wall_ids),
@@ -340,7 +358,7 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
                     let mut partners = Vec::with_capacity(8 * (b - a));
                     let mut around = Vec::with_capacity(27);
                     let mut stencil_of: Option<(u32, i64)> = None;
-                    let mut runs: Vec<(usize, usize)> = Vec::with_capacity(27);
+                    let mut runs: Vec<(usize, usize, [i8; 3])> = Vec::with_capacity(27);
                     let mut wall_counts = Vec::with_capacity(b - a);
                     let mut wall_ids = Vec::new();
                     let mut serial = Vec::new();
@@ -369,31 +387,56 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
                         let key = (sorted_cell[i], reach);
                         if stencil_of != Some(key) {
                             grid.neighbours::<S>(c, reach, &mut around);
-                            around.sort_unstable();
                             runs.clear();
-                            for &nc in &around {
+                            for &(nc, wrap) in &around {
                                 match runs.last_mut() {
-                                    Some((_, end)) if *end == nc => *end = nc + 1,
-                                    _ => runs.push((nc, nc + 1)),
+                                    Some((_, end, w)) if *end == nc && *w == wrap => *end = nc + 1,
+                                    _ => runs.push((nc, nc + 1, wrap)),
                                 }
                             }
                             stencil_of = Some(key);
                         }
-                        for &(ca, cb) in &runs {
-                            for j in start[ca] as usize..start[cb] as usize {
-                                // Owner: the large body of a mixed pair,
-                                // else the lower id.
-                                // Computed without branches (the ownership
-                                // test is a coin flip the predictor loses).
-                                let owns = (large[i] & !large[j])
-                                    | ((large[i] == large[j]) & (ids[i] < ids[j]));
-                                let reach = rad[i] + rad[j] + skin;
-                                let d = image(xi - pos[j]);
-                                let near = S::norm_squared(&d) < reach * reach;
-                                if owns & near {
-                                    partners.push(j as u32);
-                                }
-                            }
+                        let (li, ri, idi) = (large[i], rad[i] + skin, ids[i]);
+                        for &(ca, cb, wrap) in &runs {
+                            let (ja, jb) = (start[ca] as usize, start[cb] as usize);
+                            let base = partners.len();
+                            partners.resize(base + (jb - ja), 0);
+                            let out = &mut partners[base..];
+                            // A grain's run is one image of its cells: shift
+                            // the grain instead of imaging every candidate.
+                            // A large body's wide reach can meet a cell
+                            // twice, so it takes the minimum image per pair.
+                            let listed = if li {
+                                candidates::<S>(
+                                    xi,
+                                    ri,
+                                    idi,
+                                    li,
+                                    ja..jb,
+                                    pos,
+                                    rad,
+                                    ids,
+                                    large,
+                                    image,
+                                    out,
+                                )
+                            } else {
+                                let shifted = xi - S::from_fn(|k| wrap[k] as f64 * grid.period(k));
+                                candidates::<S>(
+                                    shifted,
+                                    ri,
+                                    idi,
+                                    li,
+                                    ja..jb,
+                                    pos,
+                                    rad,
+                                    ids,
+                                    large,
+                                    |d| d,
+                                    out,
+                                )
+                            };
+                            partners.truncate(base + listed);
                         }
                         partners[first..].sort_unstable();
                         counts.push((partners.len() - first) as u32);
@@ -470,7 +513,7 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
                                     let pid = ids[partners[k] as usize];
                                     h.push(
                                         (oa..ob)
-                                            .find(|&m| old.ids[old.partners[m] as usize] == pid)
+                                            .find(|&m| old.partner_ids[m] == pid)
                                             .map_or_else(H::default, |m| old.history[m]),
                                     );
                                 }
@@ -513,6 +556,39 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
     }
 }
 
+/// Writes the candidates `js` that `i` (at `xi`, radius + skin `ri`, id
+/// `idi`, large or not) owns and that lie within reach into `out`, in order;
+/// returns how many. Every candidate is written and the count moves on only
+/// for a listed pair, so there is no branch to mispredict (ownership is a coin
+/// flip). Owner: the large body of a mixed pair, else the lower id.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn candidates<S: Space>(
+    xi: S::Vector,
+    ri: f64,
+    idi: u32,
+    li: bool,
+    js: std::ops::Range<usize>,
+    pos: &[S::Vector],
+    rad: &[f64],
+    ids: &[u32],
+    large: &[bool],
+    image: impl Fn(S::Vector) -> S::Vector,
+    out: &mut [u32],
+) -> usize {
+    let mut listed = 0;
+    for j in js {
+        let lj = large[j];
+        let owns = (li & !lj) | ((li == lj) & (idi < ids[j]));
+        let reach = ri + rad[j];
+        let d = image(xi - pos[j]);
+        let near = S::norm_squared(&d) < reach * reach;
+        out[listed] = j as u32;
+        listed += (owns & near) as usize;
+    }
+    listed
+}
+
 /// Median of `v` (0 for an empty slice).
 fn median(v: &[f64]) -> f64 {
     if v.is_empty() {
@@ -524,10 +600,9 @@ fn median(v: &[f64]) -> f64 {
 }
 
 struct OldLists<H> {
-    ids: Vec<u32>,
+    partner_ids: Vec<u32>,
     local_of_id: Vec<u32>,
     offsets: Vec<u32>,
-    partners: Vec<u32>,
     history: Vec<H>,
     wall_offsets: Vec<u32>,
     wall_ids: Vec<u32>,
