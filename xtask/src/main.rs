@@ -3,7 +3,7 @@
 //! `cargo xtask bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write]`
 //! runs the standard benchmark scenes, each in a fresh process (so peak
 //! memory is per scene), at each thread count, and prints ns per
-//! particle-step with the split neighbour / pair / gather / drift / other
+//! particle-step with the split neighbour / pair / kick / drift / other
 //! and the peak resident memory per particle. A full run (not `--quick`)
 //! rewrites the `cargo xtask bench` section of `BENCHMARKS.md`.
 //!
@@ -44,7 +44,7 @@ pub struct Measurement {
     wall: f64,
     neighbor: f64,
     pair: f64,
-    gather: f64,
+    kick: f64,
     drift: f64,
     /// Time step.
     dt: f64,
@@ -75,7 +75,7 @@ impl Measurement {
             wall,
             neighbor: e.times.neighbor.as_secs_f64(),
             pair: e.times.pair.as_secs_f64(),
-            gather: e.times.gather.as_secs_f64(),
+            kick: e.times.kick.as_secs_f64(),
             drift: e.times.drift.as_secs_f64(),
             dt,
             peak_rss: None,
@@ -297,7 +297,7 @@ fn table(rows: &[Measurement], o: &Options) -> String {
     );
     let _ = writeln!(
         s,
-        "- Each scene ran in a fresh process. ns/particle-step = wall time of the run / (bodies × steps); the split is the engine's own phase timers (`dem_core::PhaseTimes`), \"other\" is the rest of the run (setup, recording the intruder, stop rule). Peak memory is the process's peak resident set (`VmHWM`, including the loaded bed and its copy) per body.\n"
+        "- Each scene ran in a fresh process. ns/particle-step = wall time of the run / (bodies × steps); the split is the engine's own phase timers (`dem_core::PhaseTimes`: neighbour-list rebuilds, the force pass, the closing kick, the drift), \"other\" is the rest of the run (setup, recording the intruder, stop rule). Peak memory is the process's peak resident set (`VmHWM`, including the loaded bed and its copy) per body.\n"
     );
     s.push_str(&table_rows(rows));
     s
@@ -308,7 +308,7 @@ fn table_rows(rows: &[Measurement]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "| scene | bodies | steps | threads | ns / particle-step | neighbour | pair | gather | drift | other | 2-thread speed-up | rebuilds | listed pairs / body | peak memory / body |"
+        "| scene | bodies | steps | threads | ns / particle-step | neighbour | pair | kick | drift | other | 2-thread speed-up | rebuilds | listed pairs / body | peak memory / body |"
     );
     let _ = writeln!(
         s,
@@ -316,7 +316,7 @@ fn table_rows(rows: &[Measurement]) -> String {
     );
     for (k, r) in rows.iter().enumerate() {
         let ns = |x: f64| r.ns_per_particle_step(x);
-        let other = (r.wall - r.neighbor - r.pair - r.gather - r.drift).max(0.0);
+        let other = (r.wall - r.neighbor - r.pair - r.kick - r.drift).max(0.0);
         let speedup = if r.threads > 1 {
             rows[..k]
                 .iter()
@@ -341,7 +341,7 @@ fn table_rows(rows: &[Measurement]) -> String {
             ns(r.wall),
             ns(r.neighbor),
             ns(r.pair),
-            ns(r.gather),
+            ns(r.kick),
             ns(r.drift),
             ns(other),
             speedup,

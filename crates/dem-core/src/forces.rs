@@ -1,9 +1,9 @@
-//! The force pass and the gather pass.
+//! The force pass and the closing (kick) pass.
 //!
 //! Time stepping is velocity Verlet with a *predicted* velocity for the
 //! velocity-dependent (dissipative) forces: the drift pass stores
 //! `ṽ = v_{n+½} + ½ dt a_n` (the first-order extrapolation of `v_{n+1}`),
-//! forces are evaluated with `x_{n+1}` and `ṽ`, and the gather pass completes
+//! forces are evaluated with `x_{n+1}` and `ṽ`, and the closing pass completes
 //! `v_{n+1} = v_{n+½} + ½ dt a_{n+1} = ṽ + ½ dt (a_{n+1} − a_n)`. Damping
 //! evaluated with the half-step velocity `v_{n+½}` (LAMMPS's choice) lags by
 //! `½ dt` and makes an O(γ dt) error in the dissipated energy; the prediction

@@ -110,7 +110,7 @@ pub struct PhaseTimes {
     /// The force pass: contact forces of each owner and their reactions.
     pub pair: Duration,
     /// The closing pass: new forces into place, closing half kick.
-    pub gather: Duration,
+    pub kick: Duration,
     /// The opening half kick and drift, with the displacement check.
     pub drift: Duration,
 }
@@ -118,7 +118,7 @@ pub struct PhaseTimes {
 impl PhaseTimes {
     /// Sum of the phases.
     pub fn total(&self) -> Duration {
-        self.neighbor + self.pair + self.gather + self.drift
+        self.neighbor + self.pair + self.kick + self.drift
     }
 }
 
@@ -335,8 +335,8 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
                 &self.pool,
             )
         };
-        let gathered = Instant::now();
-        self.times.pair += gathered - start;
+        let paired = Instant::now();
+        self.times.pair += paired - start;
         let bad = kick_pass::<S>(
             L::TANGENTIAL,
             &mut self.new_force,
@@ -351,7 +351,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             kick,
             &self.pool,
         );
-        self.times.gather += gathered.elapsed();
+        self.times.kick += paired.elapsed();
         self.max_overlap_ratio = peak.ratio;
         if let Some(i) = bad {
             return Err(DemError::Unstable {
