@@ -64,7 +64,7 @@ fn main() -> Result<(), BedError> {
     let progress = |p: &bed_prep::Progress| {
         if p.step.is_multiple_of(10_000) {
             eprintln!(
-                "  {:?} step {} KE {:.2e} vmax {:.2e} residual {:.2e} moving {:.2e} fastest at z {:.1} (top {:.1}) {:.0} s",
+                "  {:?} step {} KE {:.2e} vmax {:.2e} residual {:.2e} moving {:.2e} fastest at z {:.1} (top {:.1}) on {} contacts {:.0} s",
                 p.phase,
                 p.step,
                 p.kinetic,
@@ -73,6 +73,7 @@ fn main() -> Result<(), BedError> {
                 p.moving_fraction,
                 p.fastest_height,
                 p.top_height,
+                p.fastest_contacts,
                 start.elapsed().as_secs_f64()
             );
         }

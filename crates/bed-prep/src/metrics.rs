@@ -34,18 +34,20 @@ pub fn static_numbers<S: Space, L: ContactLaw<S>>(
 
 /// Where the motion is: the fraction of grains faster than `speed_limit`
 /// (in `sqrt(g d̄)`), the height of the fastest grain's centre and of the
-/// highest centre above the floor, both in `d̄`. Tells a creeping bulk
-/// (many slow grains, fastest deep down) from a few surface grains rolling.
+/// highest centre above the floor, both in `d̄`, and the number of bodies
+/// the fastest grain touches. Tells a creeping bulk (many slow grains,
+/// fastest deep down) from a few grains rolling on fewer than D contacts.
 pub fn motion_numbers<S: Space, L: ContactLaw<S>>(
     sim: &Simulation<S, L>,
     g: f64,
     d_mean: f64,
     speed_limit: f64,
-) -> (f64, f64, f64) {
+) -> (f64, f64, f64, usize) {
     let p = sim.particles();
     let limit_sq = speed_limit * speed_limit * g * d_mean;
     let (mut moving, mut fastest, mut max_v2, mut top) = (0usize, 0.0, -1.0, f64::NEG_INFINITY);
-    for (x, v) in p.positions().iter().zip(p.velocities()) {
+    let mut which = 0;
+    for (i, (x, v)) in p.positions().iter().zip(p.velocities()).enumerate() {
         let v2 = S::norm_squared(v);
         let z = S::component(x, S::DIM - 1);
         if v2 > limit_sq {
@@ -54,6 +56,7 @@ pub fn motion_numbers<S: Space, L: ContactLaw<S>>(
         if v2 > max_v2 {
             max_v2 = v2;
             fastest = z;
+            which = i;
         }
         top = top.max(z);
     }
@@ -61,6 +64,11 @@ pub fn motion_numbers<S: Space, L: ContactLaw<S>>(
         moving as f64 / p.len().max(1) as f64,
         fastest / d_mean,
         top / d_mean,
+        if p.is_empty() {
+            0
+        } else {
+            sim.contacts_of(which)
+        },
     )
 }
 

@@ -48,6 +48,8 @@ pub struct Progress {
     pub fastest_height: f64,
     /// Height of the highest grain centre above the floor, in `d̄`.
     pub top_height: f64,
+    /// Bodies (grains and walls) touching the fastest grain.
+    pub fastest_contacts: usize,
     /// Engine counters (steps, rebuilds, wall time per phase).
     pub engine: dem_core::Stats,
 }
@@ -287,7 +289,8 @@ impl<F: FnMut(&Progress)> Runner<'_, F> {
         let taken = sim.run(count.min(self.budget.saturating_sub(self.steps)), |s| {
             if s.step_count().is_multiple_of(2000) {
                 let (kinetic, max_speed, residual) = static_numbers(s, g, m, d);
-                let (moving_fraction, fastest_height, top_height) = motion_numbers(s, g, d, limit);
+                let (moving_fraction, fastest_height, top_height, fastest_contacts) =
+                    motion_numbers(s, g, d, limit);
                 progress(&Progress {
                     phase,
                     step: s.step_count(),
@@ -297,6 +300,7 @@ impl<F: FnMut(&Progress)> Runner<'_, F> {
                     moving_fraction,
                     fastest_height,
                     top_height,
+                    fastest_contacts,
                     engine: s.stats(),
                 });
             }

@@ -36,10 +36,29 @@ fn frictionless_2d_bed_is_static_dense_and_hydrostatic() {
         seed: 3,
         ..BedSpec::paper_2d(300)
     };
-    let bed: Bed<Dim2> = settle(&spec, Parallelism::Threads(2), |_| {}).unwrap();
+    let mut reports = Vec::new();
+    let bed: Bed<Dim2> = settle(&spec, Parallelism::Threads(2), |p| reports.push(*p)).unwrap();
     let m = &bed.metrics;
     eprintln!("{m:#?}");
     check_static(m, &spec);
+    // Progress says where the motion is: early on the column falls, every
+    // grain far faster than the speed threshold except those of the bottom
+    // row that the floor has stopped (one row of ~14 in this 300-grain,
+    // 20 d wide lattice: 5 %); the fastest grain is never above the highest
+    // one, nor below the floor.
+    assert!(reports.len() > 3);
+    assert_eq!(reports[0].phase, bed_prep::Phase::Fall);
+    assert!(reports[0].moving_fraction > 0.9, "{:?}", reports[0]);
+    for r in &reports {
+        assert!((0.0..=1.0).contains(&r.moving_fraction), "{r:?}");
+        assert!(
+            r.fastest_height >= 0.0 && r.fastest_height <= r.top_height,
+            "{r:?}"
+        );
+        // Bidisperse disks touch at most about 7 others (a small disk among
+        // large ones fewer); more would mean a miscount.
+        assert!(r.fastest_contacts <= 8, "{r:?}");
+    }
     assert!(
         (0.80..0.88).contains(&m.packing_fraction),
         "φ = {}",
