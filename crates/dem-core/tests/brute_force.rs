@@ -361,3 +361,59 @@ fn fully_periodic_boxes_match_brute_force_at_every_slab_count() {
         }
     }
 }
+
+#[test]
+fn fully_periodic_2d_boxes_match_brute_force() {
+    // The 2D counterpart: slabs are cell rows along y, wrapping around;
+    // 3 to 7 rows, with a large disk across the wrap where it fits.
+    let law = Contact::new(
+        Hookean::new(785.0).unwrap(),
+        Viscous::new(3.0).unwrap(),
+        CundallStrack::new(0.5).unwrap(),
+    );
+    for (h, seed) in [(5.2, 31), (7.0, 32), (12.5, 33)] {
+        let w = 20.0;
+        let dom = Domain::<Dim2>::open()
+            .with_periodic(0, 0.0, w)
+            .unwrap()
+            .with_periodic(1, 0.0, h)
+            .unwrap();
+        let mut p = random_grains::<Dim2>((w * h * 0.8) as usize, w, h, seed);
+        if h > 6.5 {
+            p.push(
+                dem_core::Vec2::new(10.0, 0.3),
+                dem_core::Vec2::new(0.5, -1.0),
+                1.5,
+                10.0,
+            )
+            .unwrap();
+        }
+        let mut rng = Pcg64::seed_from_u64(seed);
+        for s in p.angular_velocities_mut() {
+            *s = rng.random_range(-2.0..2.0);
+        }
+        let mut bits = None;
+        for threads in [1, 3] {
+            let mut cfg = Config::<Dim2>::new(1e-3)
+                .with_skin(0.2)
+                .with_parallelism(Parallelism::Threads(threads));
+            cfg.max_overlap_ratio = 10.0;
+            let sim = Simulation::new(p.clone(), law, dom.clone(), cfg).unwrap();
+            compare(&sim);
+            let counts = brute_contact_counts(sim.particles(), sim.domain());
+            for (i, &c) in counts.iter().enumerate() {
+                assert_eq!(sim.contacts_of(i), c, "h = {h}: particle {i}");
+            }
+            let f: Vec<u64> = sim
+                .particles()
+                .forces()
+                .iter()
+                .flat_map(|v| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
+                .collect();
+            match &bits {
+                None => bits = Some(f),
+                Some(b) => assert!(b == &f, "h = {h}: 3 threads differ from 1"),
+            }
+        }
+    }
+}
