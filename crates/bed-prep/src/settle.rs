@@ -198,12 +198,15 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
 
     // 2. Damp.
     sim.set_drag(p.drag / t_g(g_prep))?;
-    let f = p.damp_factor;
+    // The static criterion under gravity `g`, thresholds times `factor`.
+    let holds = |s: &Simulation<S, L>, g: f64, factor: f64| {
+        let (k, v, r) = static_numbers(s, g, m_mean, d_mean);
+        k < factor * p.kinetic_threshold
+            && v < factor * p.speed_threshold
+            && r < factor * p.force_threshold
+    };
     run.advance(&mut sim, Phase::Damp, u64::MAX, g_prep, |s| {
-        s.step_count().is_multiple_of(50) && {
-            let (k, v, r) = static_numbers(s, g_prep, m_mean, d_mean);
-            k < f * p.kinetic_threshold && v < f * p.speed_threshold && r < f * p.force_threshold
-        }
+        s.step_count().is_multiple_of(50) && holds(s, g_prep, p.damp_factor)
     })?;
 
     // 3. Ramp gravity.
@@ -232,10 +235,7 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
     sim.set_drag(0.0)?;
 
     // 5. Verify the static criterion without drag.
-    let check = |s: &Simulation<S, L>| {
-        let (k, v, r) = static_numbers(s, g, m_mean, d_mean);
-        k < p.kinetic_threshold && v < p.speed_threshold && r < p.force_threshold
-    };
+    let check = |s: &Simulation<S, L>| holds(s, g, 1.0);
     let done = check(&sim)
         || run.advance(&mut sim, Phase::Verify, u64::MAX, g, |s| {
             s.step_count().is_multiple_of(50) && check(s)

@@ -194,16 +194,67 @@ struct Chunk<'a, H> {
     wall_history: &'a mut [H],
 }
 
-/// Adds the contact forces of every pair and wall owned by `i` to `i` and
-/// (reactions) to its partners, all of which lie in the windows.
+/// What every owner's pass reads: the law, the particles and the lists.
+struct Owners<'a, S: Space, L> {
+    law: &'a L,
+    state: &'a State<'a, S>,
+    offsets: &'a [u32],
+    partners: &'a [u32],
+    wall_offsets: &'a [u32],
+    wall_ids: &'a [u32],
+    walls: &'a [Wall<S>],
+    periods: Periods,
+    dt: f64,
+}
+
+impl<S: Space, L: ContactLaw<S>> Owners<'_, S, L> {
+    /// Adds the contact forces of every pair and wall owned by `i` to `i`
+    /// and (reactions) to its partners, all of which lie in the windows.
+    /// `history` and `wall_history` hold the entries from pair `pair_base`
+    /// and wall entry `wall_base` on.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn run<const PERIODIC: bool>(
+        &self,
+        i: usize,
+        history: &mut [L::History],
+        pair_base: usize,
+        wall_history: &mut [L::History],
+        wall_base: usize,
+        force: &mut Window<'_, S::Vector>,
+        torque: &mut Window<'_, S::Angular>,
+        peak: &mut OverlapPeak,
+    ) {
+        let pairs = self.offsets[i] as usize..self.offsets[i + 1] as usize;
+        let walls = self.wall_offsets[i] as usize..self.wall_offsets[i + 1] as usize;
+        owner_pass::<S, L, PERIODIC>(
+            self.law,
+            self.state,
+            i,
+            &self.partners[pairs.clone()],
+            &mut history[pairs.start - pair_base..pairs.end - pair_base],
+            &self.wall_ids[walls.clone()],
+            &mut wall_history[walls.start - wall_base..walls.end - wall_base],
+            self.walls,
+            self.periods,
+            self.dt,
+            force,
+            torque,
+            peak,
+        );
+    }
+}
+
+/// Adds the contact forces of owner `i`'s pairs (`partners`, `history`) and
+/// walls (`wall_ids`, `wall_history`) to `i` and (reactions) to its
+/// partners, all of which lie in the windows.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn owner_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
     law: &L,
     state: &State<'_, S>,
     i: usize,
-    list_partners: &[u32],
-    pairs: std::ops::Range<usize>,
+    partners: &[u32],
     history: &mut [L::History],
     wall_ids: &[u32],
     wall_history: &mut [L::History],
@@ -222,7 +273,7 @@ fn owner_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
     let mi = state.mass[i];
     let mut fi = S::zero();
     let mut ti = S::zero_angular();
-    for (h, &j) in history.iter_mut().zip(&list_partners[pairs]) {
+    for (h, &j) in history.iter_mut().zip(partners) {
         let j = j as usize;
         let mut d = xi - state.position[j];
         if PERIODIC {
@@ -301,10 +352,19 @@ pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
     let n = force.len();
     let bounds = &list.slab_bounds;
     let offsets = &list.offsets;
-    let partners = &list.partners;
     let wall_offsets = &list.wall_offsets;
-    let wall_ids = &list.wall_ids;
     let serial = &list.serial;
+    let owners = Owners {
+        law,
+        state,
+        offsets,
+        partners: &list.partners,
+        wall_offsets,
+        wall_ids: &list.wall_ids,
+        walls,
+        periods,
+        dt,
+    };
     debug_assert_eq!(*bounds.last().unwrap_or(&0) as usize, n);
     let cyclic = list.slab_cyclic;
     // Each slab's history, split at the slab boundaries, sorted by colour.
@@ -348,21 +408,12 @@ pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
                             next += 1;
                             continue;
                         }
-                        let pairs = offsets[i] as usize..offsets[i + 1] as usize;
-                        let wpairs = wall_offsets[i] as usize..wall_offsets[i + 1] as usize;
-                        owner_pass::<S, L, PERIODIC>(
-                            law,
-                            state,
+                        owners.run::<PERIODIC>(
                             i,
-                            partners,
-                            pairs.clone(),
-                            &mut c.history[pairs.start - c.pair_start..pairs.end - c.pair_start],
-                            &wall_ids[wpairs.clone()],
-                            &mut c.wall_history
-                                [wpairs.start - c.wall_start..wpairs.end - c.wall_start],
-                            walls,
-                            periods,
-                            dt,
+                            c.history,
+                            c.pair_start,
+                            c.wall_history,
+                            c.wall_start,
                             &mut fw,
                             &mut tw,
                             &mut peak,
@@ -378,21 +429,12 @@ pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
     // The serial owners, one at a time, in index order, over whole arrays.
     let (mut fw, mut tw) = (Window::whole(force), Window::whole(torque));
     for &i in serial {
-        let i = i as usize;
-        let pairs = offsets[i] as usize..offsets[i + 1] as usize;
-        let wpairs = wall_offsets[i] as usize..wall_offsets[i + 1] as usize;
-        owner_pass::<S, L, PERIODIC>(
-            law,
-            state,
-            i,
-            partners,
-            pairs.clone(),
-            &mut list.history[pairs],
-            &wall_ids[wpairs.clone()],
-            &mut list.wall_history[wpairs],
-            walls,
-            periods,
-            dt,
+        owners.run::<PERIODIC>(
+            i as usize,
+            &mut list.history,
+            0,
+            &mut list.wall_history,
+            0,
             &mut fw,
             &mut tw,
             &mut peak,

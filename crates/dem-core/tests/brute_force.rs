@@ -297,6 +297,39 @@ fn brute_contact_counts<S: Space>(p: &Particles<S>, dom: &Domain<S>) -> Vec<usiz
     c
 }
 
+/// At 1 and 3 threads: forces against brute force, `contacts_of` of every
+/// particle against a brute-force count, and the forces bitwise equal.
+fn check_periodic_box<S: Space, L: ContactLaw<S> + Clone>(
+    p: &Particles<S>,
+    law: L,
+    dom: &Domain<S>,
+    h: f64,
+) {
+    let mut bits = None;
+    for threads in [1, 3] {
+        let mut cfg = Config::<S>::new(1e-3)
+            .with_skin(0.2)
+            .with_parallelism(Parallelism::Threads(threads));
+        cfg.max_overlap_ratio = 10.0;
+        let sim = Simulation::new(p.clone(), law.clone(), dom.clone(), cfg).unwrap();
+        compare(&sim);
+        let counts = brute_contact_counts(sim.particles(), sim.domain());
+        for (i, &c) in counts.iter().enumerate() {
+            assert_eq!(sim.contacts_of(i), c, "h = {h}: particle {i}");
+        }
+        let f: Vec<u64> = sim
+            .particles()
+            .forces()
+            .iter()
+            .flat_map(|v| (0..S::DIM).map(|k| S::component(v, k).to_bits()))
+            .collect();
+        match &bits {
+            None => bits = Some(f),
+            Some(b) => assert!(b == &f, "h = {h}: 3 threads differ from 1"),
+        }
+    }
+}
+
 #[test]
 fn fully_periodic_boxes_match_brute_force_at_every_slab_count() {
     // Periodic along the vertical axis too: the force pass's slabs (cell
@@ -336,29 +369,7 @@ fn fully_periodic_boxes_match_brute_force_at_every_slab_count() {
                 rng.random_range(-2.0..2.0),
             );
         }
-        let mut bits = None;
-        for threads in [1, 3] {
-            let mut cfg = Config::<Dim3>::new(1e-3)
-                .with_skin(0.2)
-                .with_parallelism(Parallelism::Threads(threads));
-            cfg.max_overlap_ratio = 10.0;
-            let sim = Simulation::new(p.clone(), law, dom.clone(), cfg).unwrap();
-            compare(&sim);
-            let counts = brute_contact_counts(sim.particles(), sim.domain());
-            for (i, &c) in counts.iter().enumerate() {
-                assert_eq!(sim.contacts_of(i), c, "h = {h}: particle {i}");
-            }
-            let f: Vec<u64> = sim
-                .particles()
-                .forces()
-                .iter()
-                .flat_map(|v| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
-                .collect();
-            match &bits {
-                None => bits = Some(f),
-                Some(b) => assert!(b == &f, "h = {h}: 3 threads differ from 1"),
-            }
-        }
+        check_periodic_box(&p, law, &dom, h);
     }
 }
 
@@ -392,28 +403,6 @@ fn fully_periodic_2d_boxes_match_brute_force() {
         for s in p.angular_velocities_mut() {
             *s = rng.random_range(-2.0..2.0);
         }
-        let mut bits = None;
-        for threads in [1, 3] {
-            let mut cfg = Config::<Dim2>::new(1e-3)
-                .with_skin(0.2)
-                .with_parallelism(Parallelism::Threads(threads));
-            cfg.max_overlap_ratio = 10.0;
-            let sim = Simulation::new(p.clone(), law, dom.clone(), cfg).unwrap();
-            compare(&sim);
-            let counts = brute_contact_counts(sim.particles(), sim.domain());
-            for (i, &c) in counts.iter().enumerate() {
-                assert_eq!(sim.contacts_of(i), c, "h = {h}: particle {i}");
-            }
-            let f: Vec<u64> = sim
-                .particles()
-                .forces()
-                .iter()
-                .flat_map(|v| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
-                .collect();
-            match &bits {
-                None => bits = Some(f),
-                Some(b) => assert!(b == &f, "h = {h}: 3 threads differ from 1"),
-            }
-        }
+        check_periodic_box(&p, law, &dom, h);
     }
 }
