@@ -37,6 +37,10 @@ fn report<S: Space>(bed: &Bed<S>, cached: bool, secs: f64, path: &std::path::Pat
         "  residual kinetic energy {:.2e} m g d per grain, max speed {:.2e} sqrt(g d), force residual {:.2e}, max overlap {:.2e} d",
         m.kinetic_per_grain, m.max_speed, m.force_residual, m.max_overlap
     );
+    println!(
+        "  max speed of load-bearing grains {:.2e}, of the {} rattlers {:.2e} sqrt(g d)",
+        m.load_bearing_max_speed, m.rattlers, m.rattler_max_speed
+    );
     println!("  prestress {:.3e}", m.prestress);
     println!("  depth   contact-pressure   weight-pressure   ratio");
     for s in m
@@ -64,11 +68,14 @@ fn main() -> Result<(), BedError> {
     let progress = |p: &bed_prep::Progress| {
         if p.step.is_multiple_of(10_000) {
             eprintln!(
-                "  {:?} step {} KE {:.2e} vmax {:.2e} residual {:.2e} moving {:.2e} fastest at z {:.1} (top {:.1}) on {} contacts {:.0} s",
+                "  {:?} step {} KE {:.2e} vmax {:.2e} (load-bearing {:.2e}, {} rattlers {:.2e}) residual {:.2e} moving {:.2e} fastest at z {:.1} (top {:.1}) on {} contacts {:.0} s",
                 p.phase,
                 p.step,
                 p.kinetic,
                 p.max_speed,
+                p.load_bearing_speed,
+                p.rattlers,
+                p.rattler_speed,
                 p.residual,
                 p.moving_fraction,
                 p.fastest_height,

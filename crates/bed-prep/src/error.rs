@@ -24,8 +24,9 @@ pub enum BedError {
     /// Settling did not reach the static criterion within the step budget.
     #[error(
         "bed not static after {steps} steps: kinetic energy per grain {kinetic:.3e} m g d \
-         (limit {kinetic_limit:.1e}), max speed {speed:.3e} sqrt(g d) (limit {speed_limit:.1e}), \
-         force residual {residual:.3e} (limit {residual_limit:.1e})"
+         (limit {kinetic_limit:.1e}), max load-bearing speed {speed:.3e} sqrt(g d) (limit \
+         {speed_limit:.1e}), max rattler speed {rattler_speed:.3e} sqrt(g d) (limit \
+         {rattler_speed_limit:.1e}), force residual {residual:.3e} (limit {residual_limit:.1e})"
     )]
     NotSettled {
         /// Steps taken.
@@ -34,10 +35,16 @@ pub enum BedError {
         kinetic: f64,
         /// Its limit.
         kinetic_limit: f64,
-        /// Largest speed reached, in units of `sqrt(g d̄)`.
+        /// Largest speed of a load-bearing grain (at least D contacts), in
+        /// units of `sqrt(g d̄)`.
         speed: f64,
         /// Its limit.
         speed_limit: f64,
+        /// Largest speed of a rattler (fewer than D contacts), in units of
+        /// `sqrt(g d̄)`.
+        rattler_speed: f64,
+        /// Its limit.
+        rattler_speed_limit: f64,
         /// Force-balance residual reached.
         residual: f64,
         /// Its limit.

@@ -29,7 +29,7 @@ use crate::spec::BedSpec;
 /// First eight bytes of every bed file.
 pub const MAGIC: [u8; 8] = *b"GRANBED\0";
 /// Version of the binary layout and payload written by this build.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 const HEADER: usize = 24;
 
 /// The version of this code, recorded in every file.

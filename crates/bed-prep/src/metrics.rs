@@ -32,6 +32,37 @@ pub fn static_numbers<S: Space, L: ContactLaw<S>>(
     )
 }
 
+/// Largest speed of the load-bearing grains (touching at least D bodies)
+/// and of the rattlers (fewer than D contacts), both in `sqrt(g d̄)`, and
+/// the number of rattlers.
+///
+/// A grain on fewer than D contacts cannot hold its weight in static
+/// equilibrium, so it carries no load; one resting on two neighbours in 3D
+/// can roll along the groove between them, where neither dashpot acts
+/// (rolling leaves no relative velocity at the contacts) and only the
+/// background drag stops it. The static criterion therefore bounds the two
+/// groups separately ([`crate::Protocol`]).
+pub fn speeds_by_load<S: Space, L: ContactLaw<S>>(
+    sim: &Simulation<S, L>,
+    g: f64,
+    d_mean: f64,
+) -> (f64, f64, usize) {
+    let p = sim.particles();
+    let counts = sim.contacts_per_particle();
+    let (mut bearing, mut rattling, mut rattlers) = (0.0f64, 0.0f64, 0usize);
+    for (v, &c) in p.velocities().iter().zip(&counts) {
+        let v2 = S::norm_squared(v);
+        if (c as usize) < S::DIM {
+            rattlers += 1;
+            rattling = rattling.max(v2);
+        } else {
+            bearing = bearing.max(v2);
+        }
+    }
+    let unit = (g * d_mean).sqrt();
+    (bearing.sqrt() / unit, rattling.sqrt() / unit, rattlers)
+}
+
 /// Where the motion is: the fraction of grains faster than `speed_limit`
 /// (in `sqrt(g d̄)`), the height of the fastest grain's centre and of the
 /// highest centre above the floor, both in `d̄`, and the number of bodies
@@ -112,8 +143,16 @@ pub struct BedMetrics {
     pub surface_profile: Vec<f64>,
     /// Kinetic energy per grain reached, in `m̄ g d̄`.
     pub kinetic_per_grain: f64,
-    /// Largest grain speed reached, in `sqrt(g d̄)`.
+    /// Largest grain speed reached, in `sqrt(g d̄)`, over all grains.
     pub max_speed: f64,
+    /// Largest speed of the load-bearing grains (at least D contacts), in
+    /// `sqrt(g d̄)` ([`speeds_by_load`]).
+    pub load_bearing_max_speed: f64,
+    /// Largest speed of the rattlers (fewer than D contacts, anywhere in
+    /// the bed), in `sqrt(g d̄)`.
+    pub rattler_max_speed: f64,
+    /// Number of rattlers anywhere in the bed (the boundary layers too).
+    pub rattlers: usize,
     /// Force-balance residual reached.
     pub force_residual: f64,
     /// Largest overlap / smaller diameter.
@@ -142,6 +181,8 @@ impl BedMetrics {
         let h = spec.horizontal();
         let area: f64 = h.iter().product();
         let (kinetic, max_speed, residual) = static_numbers(sim, spec.gravity, m_mean, d_mean);
+        let (load_bearing_max_speed, rattler_max_speed, rattler_count) =
+            speeds_by_load(sim, spec.gravity, d_mean);
 
         // Surface profile.
         let bins: Vec<usize> = h
@@ -260,6 +301,9 @@ impl BedMetrics {
                 .collect(),
             kinetic_per_grain: kinetic,
             max_speed,
+            load_bearing_max_speed,
+            rattler_max_speed,
+            rattlers: rattler_count,
             force_residual: residual,
             max_overlap,
             prestress: spec.density * spec.gravity * d_mean / spec.law.modulus,

@@ -11,7 +11,7 @@ use dem_core::{Config, Parallelism, Simulation, Space};
 use crate::Bed;
 use crate::error::BedError;
 use crate::generate::{container, initial_grains};
-use crate::metrics::{BedMetrics, motion_numbers, static_numbers};
+use crate::metrics::{BedMetrics, motion_numbers, speeds_by_load, static_numbers};
 use crate::spec::BedSpec;
 
 /// Phases of the protocol, for progress reports.
@@ -38,8 +38,14 @@ pub struct Progress {
     pub step: u64,
     /// Kinetic energy per grain in `m̄ g d̄`.
     pub kinetic: f64,
-    /// Largest speed in `sqrt(g d̄)`.
+    /// Largest speed in `sqrt(g d̄)`, over all grains.
     pub max_speed: f64,
+    /// Largest speed of a load-bearing grain (at least D contacts).
+    pub load_bearing_speed: f64,
+    /// Largest speed of a rattler (fewer than D contacts).
+    pub rattler_speed: f64,
+    /// Number of rattlers.
+    pub rattlers: usize,
     /// Force-balance residual.
     pub residual: f64,
     /// Fraction of grains faster than the protocol's `speed_threshold`.
@@ -199,11 +205,17 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
     // 2. Damp.
     sim.set_drag(p.drag / t_g(g_prep))?;
     // The static criterion under gravity `g`, thresholds times `factor`.
+    // Rattlers are only told apart (one pass over the contacts) when some
+    // grain is faster than the load-bearing limit.
     let holds = |s: &Simulation<S, L>, g: f64, factor: f64| {
         let (k, v, r) = static_numbers(s, g, m_mean, d_mean);
         k < factor * p.kinetic_threshold
-            && v < factor * p.speed_threshold
             && r < factor * p.force_threshold
+            && (v < factor * p.speed_threshold || {
+                let (bearing, rattling, _) = speeds_by_load(s, g, d_mean);
+                bearing < factor * p.speed_threshold
+                    && rattling < factor * p.rattler_speed_threshold
+            })
     };
     run.advance(&mut sim, Phase::Damp, u64::MAX, g_prep, |s| {
         s.step_count().is_multiple_of(50) && holds(s, g_prep, p.damp_factor)
@@ -241,7 +253,8 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
             s.step_count().is_multiple_of(50) && check(s)
         })?;
     let steps = run.steps;
-    let (kinetic, speed, residual) = static_numbers(&sim, g, m_mean, d_mean);
+    let (kinetic, _, residual) = static_numbers(&sim, g, m_mean, d_mean);
+    let (speed, rattler_speed, _) = speeds_by_load(&sim, g, d_mean);
     if !done {
         return Err(BedError::NotSettled {
             steps,
@@ -249,6 +262,8 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
             kinetic_limit: p.kinetic_threshold,
             speed,
             speed_limit: p.speed_threshold,
+            rattler_speed,
+            rattler_speed_limit: p.rattler_speed_threshold,
             residual,
             residual_limit: p.force_threshold,
         });
@@ -291,11 +306,15 @@ impl<F: FnMut(&Progress)> Runner<'_, F> {
                 let (kinetic, max_speed, residual) = static_numbers(s, g, m, d);
                 let (moving_fraction, fastest_height, top_height, fastest_contacts) =
                     motion_numbers(s, g, d, limit);
+                let (load_bearing_speed, rattler_speed, rattlers) = speeds_by_load(s, g, d);
                 progress(&Progress {
                     phase,
                     step: s.step_count(),
                     kinetic,
                     max_speed,
+                    load_bearing_speed,
+                    rattler_speed,
+                    rattlers,
                     residual,
                     moving_fraction,
                     fastest_height,

@@ -87,8 +87,24 @@ pub enum Placement {
 ///    switched off;
 /// 5. *verify*: no drag; every 50 steps the static criterion is checked —
 ///    kinetic energy per grain < `kinetic_threshold` · m̄ g d̄, largest speed
-///    < `speed_threshold` · sqrt(g d̄), and force-balance residual
-///    Σ|F_i + m_i g| / Σ m_i g < `force_threshold`.
+///    of the load-bearing grains (touching at least D bodies)
+///    < `speed_threshold` · sqrt(g d̄), largest speed of the rattlers (fewer
+///    than D contacts) < `rattler_speed_threshold` · sqrt(g d̄), and
+///    force-balance residual Σ|F_i + m_i g| / Σ m_i g < `force_threshold`.
+///
+/// Why rattlers have a bound of their own: a grain on fewer than D contacts
+/// carries no load, and one resting on two neighbours in 3D can roll along
+/// the groove between them for a long time, since rolling leaves no
+/// relative velocity at the contacts for the dashpots to damp and the model
+/// has no rolling resistance (seen in the 20,000- and 100,000-sphere beds:
+/// a bulk at 1e-6 and one grain on 2 contacts at 1e-3 sqrt(g d̄)). The
+/// default rattler bound, 1e-2 sqrt(g d̄), keeps such a grain's
+/// displacement before the force peak below the bed's overlaps: in the
+/// paper's 3D scene (E* = 1e4 ρ_g g d̄, D = 10 d̄, v0/v_b = 0.1) t_max is
+/// 0.15–0.28 sqrt(d̄/g), so a rattler moves < 3e-3 d̄, against Hertz
+/// overlaps (ρ_g g h/E*)^(2/3) d̄ ≈ 2e-3 to 2e-2 d̄ at depths h of 1 to
+/// 20 d̄; faster impacts peak sooner. The kinetic criterion still counts
+/// every grain.
 ///
 /// If `max_steps` run out first, preparation fails with the numbers reached.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -107,8 +123,10 @@ pub struct Protocol {
     pub damp_factor: f64,
     /// Kinetic energy per grain, in `m̄ g d̄` (> 0).
     pub kinetic_threshold: f64,
-    /// Largest grain speed, in `sqrt(g d̄)` (> 0).
+    /// Largest speed of a load-bearing grain, in `sqrt(g d̄)` (> 0).
     pub speed_threshold: f64,
+    /// Largest speed of a rattler, in `sqrt(g d̄)` (≥ `speed_threshold`).
+    pub rattler_speed_threshold: f64,
     /// Force-balance residual (> 0).
     pub force_threshold: f64,
     /// Step budget (≥ 1).
@@ -125,6 +143,7 @@ impl Default for Protocol {
             damp_factor: 1.0,
             kinetic_threshold: 1e-8,
             speed_threshold: 1e-3,
+            rattler_speed_threshold: 1e-2,
             force_threshold: 1e-3,
             max_steps: 10_000_000,
         }
@@ -336,6 +355,15 @@ impl BedSpec {
         }
         positive("protocol.kinetic_threshold", p.kinetic_threshold)?;
         positive("protocol.speed_threshold", p.speed_threshold)?;
+        if !(p.rattler_speed_threshold.is_finite()
+            && p.rattler_speed_threshold >= p.speed_threshold)
+        {
+            return Err(invalid(
+                "protocol.rattler_speed_threshold",
+                p.rattler_speed_threshold,
+                "finite and >= protocol.speed_threshold",
+            ));
+        }
         positive("protocol.force_threshold", p.force_threshold)?;
         if p.max_steps == 0 {
             return Err(invalid("protocol.max_steps", 0, ">= 1"));

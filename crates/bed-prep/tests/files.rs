@@ -288,6 +288,18 @@ fn bad_specs_name_the_field() {
         }),
         "protocol.damp_factor"
     );
+    // A rattler bound below the load-bearing one would make the criterion
+    // depend on which group the fastest grain is in.
+    assert_eq!(
+        field(BedSpec {
+            protocol: bed_prep::Protocol {
+                rattler_speed_threshold: 0.5 * s.protocol.speed_threshold,
+                ..s.protocol.clone()
+            },
+            ..s.clone()
+        }),
+        "protocol.rattler_speed_threshold"
+    );
     assert_eq!(
         field(BedSpec {
             dimension: 3,

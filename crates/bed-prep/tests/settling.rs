@@ -19,9 +19,21 @@ fn check_static(bed_metrics: &bed_prep::BedMetrics, spec: &BedSpec) {
         bed_metrics.kinetic_per_grain
     );
     assert!(
-        bed_metrics.max_speed < p.speed_threshold,
-        "v {}",
-        bed_metrics.max_speed
+        bed_metrics.load_bearing_max_speed < p.speed_threshold,
+        "load-bearing v {}",
+        bed_metrics.load_bearing_max_speed
+    );
+    assert!(
+        bed_metrics.rattler_max_speed < p.rattler_speed_threshold,
+        "rattler v {}",
+        bed_metrics.rattler_max_speed
+    );
+    // The overall maximum is the larger of the two groups' maxima.
+    assert_eq!(
+        bed_metrics.max_speed,
+        bed_metrics
+            .load_bearing_max_speed
+            .max(bed_metrics.rattler_max_speed)
     );
     assert!(
         bed_metrics.force_residual < p.force_threshold,
@@ -58,6 +70,15 @@ fn frictionless_2d_bed_is_static_dense_and_hydrostatic() {
         // Bidisperse disks touch at most about 7 others (a small disk among
         // large ones fewer); more would mean a miscount.
         assert!(r.fastest_contacts <= 8, "{r:?}");
+        // The fastest grain is a rattler or a load-bearing one, so one of
+        // the two groups' maxima is the overall maximum; the rattlers are
+        // some of the 300 grains.
+        assert_eq!(
+            r.max_speed,
+            r.load_bearing_speed.max(r.rattler_speed),
+            "{r:?}"
+        );
+        assert!(r.rattlers <= 300, "{r:?}");
     }
     assert!(
         (0.80..0.88).contains(&m.packing_fraction),

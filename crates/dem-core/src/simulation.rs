@@ -518,6 +518,32 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
         c
     }
 
+    /// Number of bodies (particles and walls) touching each particle, in
+    /// index order: [`Simulation::contacts_of`] for all particles in one
+    /// pass over the neighbour list (O(N), for diagnostics such as the bed
+    /// preparation's rattler test).
+    pub fn contacts_per_particle(&self) -> Vec<u32> {
+        let p = &self.particles;
+        let l = &self.list;
+        let mut count = vec![0u32; p.len()];
+        for i in 0..p.len() {
+            for k in l.offsets[i] as usize..l.offsets[i + 1] as usize {
+                let j = l.partners[k] as usize;
+                let d = self.domain.separation(&p.position[i], &p.position[j]);
+                let s = p.radius[i] + p.radius[j];
+                if S::norm_squared(&d) < s * s {
+                    count[i] += 1;
+                    count[j] += 1;
+                }
+            }
+            for k in l.wall_offsets[i] as usize..l.wall_offsets[i + 1] as usize {
+                let wall = &self.domain.walls[l.wall_ids[k] as usize];
+                count[i] += (wall.distance(&p.position[i]) < p.radius[i]) as u32;
+            }
+        }
+        count
+    }
+
     /// Every touching contact at the current state, with the force on `i`.
     ///
     /// Forces are recomputed from the current positions and velocities with

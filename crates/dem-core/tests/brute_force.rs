@@ -298,7 +298,7 @@ fn brute_contact_counts<S: Space>(p: &Particles<S>, dom: &Domain<S>) -> Vec<usiz
 }
 
 /// At 1 and 3 threads: forces against brute force, `contacts_of` of every
-/// particle against a brute-force count, and the forces bitwise equal.
+/// particle and `contacts_per_particle` against a brute-force count, and the forces bitwise equal.
 fn check_periodic_box<S: Space, L: ContactLaw<S> + Clone>(
     p: &Particles<S>,
     law: L,
@@ -314,8 +314,10 @@ fn check_periodic_box<S: Space, L: ContactLaw<S> + Clone>(
         let sim = Simulation::new(p.clone(), law.clone(), dom.clone(), cfg).unwrap();
         compare(&sim);
         let counts = brute_contact_counts(sim.particles(), sim.domain());
+        let all = sim.contacts_per_particle();
         for (i, &c) in counts.iter().enumerate() {
             assert_eq!(sim.contacts_of(i), c, "h = {h}: particle {i}");
+            assert_eq!(all[i] as usize, c, "h = {h}: particle {i} (all at once)");
         }
         let f: Vec<u64> = sim
             .particles()
