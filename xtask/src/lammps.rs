@@ -108,6 +108,39 @@ struct LammpsRun {
     atoms: usize,
     f_max: f64,
     t_max: f64,
+    /// Grain force on the intruder at every step.
+    forces: Vec<f64>,
+}
+
+/// How the two F(t) curves compare, each taken from its own first contact
+/// (first step with F > 0), step by step: each code's force at the other's
+/// peak time over its own peak (near 1 when a curve has a flat top or two
+/// maxima of similar height, so that the peak times can differ much while
+/// the curves do not), and the RMS difference over the common window
+/// relative to the mean of the two peaks.
+fn curve_comparison(ours: &[f64], theirs: &[f64], weight_scale: f64) -> Option<(f64, f64, f64)> {
+    let from_contact = |f: &[f64]| -> Option<Vec<f64>> {
+        let first = f.iter().position(|&x| x > 1e-12 * weight_scale)?;
+        Some(f[first..].to_vec())
+    };
+    let (a, b) = (from_contact(ours)?, from_contact(theirs)?);
+    let argmax = |f: &[f64]| {
+        f.iter()
+            .enumerate()
+            .max_by(|x, y| x.1.total_cmp(y.1))
+            .map(|(k, &v)| (k, v))
+    };
+    let ((ka, fa), (kb, fb)) = (argmax(&a)?, argmax(&b)?);
+    let n = a.len().min(b.len());
+    let at = |f: &[f64], k: usize| f.get(k).copied().unwrap_or(f64::NAN);
+    let rms = (a[..n]
+        .iter()
+        .zip(&b[..n])
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        / n.max(1) as f64)
+        .sqrt();
+    Some((at(&a, kb) / fa, at(&b, ka) / fb, rms / (0.5 * (fa + fb))))
 }
 
 fn parse_log(log: &str) -> Option<(f64, u64, usize)> {
@@ -239,6 +272,7 @@ run {steps}
         .collect();
     let weight = mass * spec.bed.gravity;
     let (f_max, t_max) = peak(&forces, weight, dt);
+    let forces: Vec<f64> = forces.iter().map(|f| f + weight).collect();
     let mut notes = String::new();
     let _ = writeln!(
         notes,
@@ -261,6 +295,7 @@ run {steps}
             atoms,
             f_max,
             t_max,
+            forces,
         },
         ours,
         notes,
@@ -316,5 +351,50 @@ pub fn compare(quick: bool) -> Result<String, String> {
         100.0 * (to / l.t_max - 1.0),
         ours.wall
     );
+    if let Some((o_at_l, l_at_o, rms)) = curve_comparison(&ours.force_series, &l.forces, fo) {
+        let _ = writeln!(
+            s,
+            "\nF(t) side by side, each from its own first contact: our force at LAMMPS's t_max is {:.3} of our F_max, LAMMPS's force at our t_max {:.3} of its F_max; RMS difference of the two curves over the run {:.3} of the mean peak.",
+            o_at_l, l_at_o, rms
+        );
+    }
     Ok(format!("\n### Scene (c) side by side with LAMMPS\n\n{s}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::curve_comparison;
+
+    #[test]
+    fn curve_comparison_of_equal_shifted_and_two_peaked_curves() {
+        // The same pulse, starting at different steps: identical from first
+        // contact on.
+        let pulse: Vec<f64> = (0..50).map(|k| (k as f64 * 0.1).sin().max(0.0)).collect();
+        let late: Vec<f64> = std::iter::repeat_n(0.0, 7).chain(pulse.clone()).collect();
+        let (a, b, rms) = curve_comparison(&pulse, &late, 1.0).unwrap();
+        assert_eq!((a, b, rms), (1.0, 1.0, 0.0));
+        // Two maxima, the second 1 % higher in one curve and 1 % lower in
+        // the other: far-apart peak times, yet each curve is within 1 % of
+        // its own peak at the other's peak time.
+        let two = |second: f64| -> Vec<f64> {
+            (0..40)
+                .map(|k| match k {
+                    1..=9 => 1.0,
+                    10 => 0.5,
+                    11..=19 => second,
+                    _ => 0.0,
+                })
+                .collect()
+        };
+        let (a, b, rms) = curve_comparison(&two(1.01), &two(0.99), 1.0).unwrap();
+        // Ours peaks at the second maximum (1.01) and is 1.0 at theirs;
+        // theirs peaks at the first (1.0) and is 0.99 at ours.
+        assert!(
+            (a - 1.0 / 1.01).abs() < 1e-12 && (b - 0.99).abs() < 1e-12,
+            "{a} {b}"
+        );
+        assert!(rms < 0.02, "{rms}");
+        // No contact at all: nothing to compare.
+        assert!(curve_comparison(&[0.0; 5], &pulse, 1.0).is_none());
+    }
 }

@@ -53,6 +53,10 @@ pub struct Measurement {
     /// Raw peak force on the intruder and its time after first contact.
     f_max_raw: Option<f64>,
     t_max_raw: Option<f64>,
+    /// Grain force on the intruder at every step (scene (c) only, for the
+    /// side-by-side comparison of F(t) with LAMMPS).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    force_series: Vec<f64>,
 }
 
 impl Measurement {
@@ -81,6 +85,7 @@ impl Measurement {
             peak_rss: None,
             f_max_raw: None,
             t_max_raw: None,
+            force_series: Vec::new(),
         }
     }
 
