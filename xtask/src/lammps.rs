@@ -21,7 +21,7 @@
 //!   speeds the two restitutions differ (ours is speed-dependent in the
 //!   other direction), which is the main physical difference between the
 //!   two runs.
-//! - Neighbours: skin 0.1 d with `neighbor … multi` and
+//! - Neighbours: the scene's skin (0.3 d by default) with `neighbor … multi` and
 //!   `comm_modify mode multi`, as LAMMPS needs for a 10:1 size ratio.
 
 use std::fmt::Write as _;
@@ -220,7 +220,8 @@ fn run_lammps(quick: bool, dir: &Path) -> Result<(LammpsRun, crate::Measurement,
     }
     // Two atom types in the header.
     std::fs::write(dir.join("bed.data"), data.to_text()).map_err(|e| e.to_string())?;
-    let skin = 0.1;
+    // The scene's skin (in units of the smallest grain diameter, 1 here).
+    let skin = spec.skin;
     let mu = law.mu;
     let input = format!(
         "# granimpact scene (c) for LAMMPS: written by `cargo xtask bench --vs-lammps`

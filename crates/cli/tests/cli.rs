@@ -222,6 +222,7 @@ fn bad_input_gives_one_clear_line_and_a_failure_code() {
             "dt_fraction",
         ),
         ("max_overlap = 0.5", "max_overlap = 3.0", "max_overlap"),
+        ("skin = 0.3", "skin = 0.0", "skin"),
         ("hold_factor = 2.0", "hold_factor = 0.0", "stop.hold_factor"),
     ];
     for (from, to, field) in cases {

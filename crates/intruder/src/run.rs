@@ -252,7 +252,7 @@ fn impact<S: Space, L: ContactLaw<S>>(
     let dt = spec.dt_fraction * t_c;
     let mut cfg = Config::<S>::new(dt)
         .with_gravity(S::from_fn(|k| if k == up { -g } else { 0.0 }))
-        .with_skin(0.1 * d_min)
+        .with_skin(spec.skin * d_min)
         .with_parallelism(parallelism);
     cfg.max_overlap_ratio = spec.max_overlap;
     let mut sim = Simulation::new(particles, law, bed.domain.clone(), cfg)?;

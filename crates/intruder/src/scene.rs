@@ -94,6 +94,15 @@ pub struct ImpactSpec {
     /// it knowingly.
     #[serde(default = "default_max_overlap")]
     pub max_overlap: f64,
+    /// Verlet skin in units of the smallest grain diameter, in (0, 2]: pairs
+    /// closer than `r_i + r_j + skin` are listed, and the list is rebuilt
+    /// once a body has moved half of it. A speed knob only: the forces do
+    /// not depend on it (the summation order does, so results agree to the
+    /// last bits, not bitwise). The default 0.3 was the fastest of 0.1–0.8
+    /// on the 3D impact benchmark (`BENCHMARKS.md`); beyond 2 the list holds
+    /// a second shell of neighbours and its memory grows as the skin cubed.
+    #[serde(default = "default_skin")]
+    pub skin: f64,
     /// Stop rule.
     #[serde(default)]
     pub stop: StopRule,
@@ -101,6 +110,10 @@ pub struct ImpactSpec {
 
 fn default_max_overlap() -> f64 {
     0.5
+}
+
+fn default_skin() -> f64 {
+    0.3
 }
 
 fn default_dt_fraction() -> f64 {
@@ -134,6 +147,7 @@ impl ImpactSpec {
             },
             dt_fraction: default_dt_fraction(),
             max_overlap: default_max_overlap(),
+            skin: default_skin(),
             stop: StopRule::default(),
         }
     }
@@ -200,6 +214,9 @@ impl ImpactSpec {
         }
         if !(self.max_overlap > 0.0 && self.max_overlap <= 2.0) {
             return Err(invalid("max_overlap", self.max_overlap, "in (0, 2]"));
+        }
+        if !(self.skin > 0.0 && self.skin <= 2.0) {
+            return Err(invalid("skin", self.skin, "in (0, 2]"));
         }
         let s = &self.stop;
         if !(s.relax_fraction > 0.0 && s.relax_fraction < 1.0) {

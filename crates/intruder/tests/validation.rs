@@ -35,6 +35,12 @@ fn bad_scenes_name_the_field() {
     t.max_overlap = 0.0;
     assert_eq!(field(t), "max_overlap");
     let mut t = s.clone();
+    t.skin = 2.5;
+    assert_eq!(field(t), "skin");
+    let mut t = s.clone();
+    t.skin = f64::NAN;
+    assert_eq!(field(t), "skin");
+    let mut t = s.clone();
     t.stop.relax_fraction = 1.0;
     assert_eq!(field(t), "stop.relax_fraction");
     let mut t = s.clone();
