@@ -280,6 +280,14 @@ fn owner_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
             d = periods.image::<S>(d);
         }
         let rj = state.radius[j];
+        // Listed but not touching (about half the list with a 0.3 d skin):
+        // settle it on the position alone, before loading the partner's
+        // velocity, spin and mass (the pass waits on those loads).
+        let reach = ri + rj;
+        if S::norm_squared(&d) >= reach * reach {
+            *h = L::History::default();
+            continue;
+        }
         let pair = PairState {
             separation: d,
             radii: [ri, rj],
