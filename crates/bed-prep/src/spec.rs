@@ -97,7 +97,8 @@ pub enum Placement {
 /// the groove between them for a long time, since rolling leaves no
 /// relative velocity at the contacts for the dashpots to damp and the model
 /// has no rolling resistance (seen in the 20,000- and 100,000-sphere beds:
-/// a bulk at 1e-6 and one grain on 2 contacts at 1e-3 sqrt(g d̄)). The
+/// a static bulk, force residual below 1e-5, and one grain on 2 contacts
+/// still moving at 1e-3 to 3e-3 sqrt(g d̄)). The
 /// default rattler bound, 1e-2 sqrt(g d̄), keeps such a grain's
 /// displacement before the force peak below the bed's overlaps: in the
 /// paper's 3D scene (E* = 1e4 ρ_g g d̄, D = 10 d̄, v0/v_b = 0.1) t_max is
