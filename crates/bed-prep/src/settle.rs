@@ -253,9 +253,9 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
             s.step_count().is_multiple_of(50) && check(s)
         })?;
     let steps = run.steps;
-    let (kinetic, _, residual) = static_numbers(&sim, g, m_mean, d_mean);
-    let (speed, rattler_speed, _) = speeds_by_load(&sim, g, d_mean);
     if !done {
+        let (kinetic, _, residual) = static_numbers(&sim, g, m_mean, d_mean);
+        let (speed, rattler_speed, _) = speeds_by_load(&sim, g, d_mean);
         return Err(BedError::NotSettled {
             steps,
             kinetic,

@@ -36,7 +36,9 @@ fn a_pyramid_bears_load_and_a_lone_sphere_on_the_floor_rattles() {
     let cfg = Config::<Dim3>::new(1e-4).with_gravity(Vec3::new(0.0, 0.0, -1.0));
     let sim = Simulation::new(p, law, domain, cfg).unwrap();
     assert_eq!(sim.contacts_per_particle(), vec![4, 4, 4, 3, 1]);
-    // g = 1 and d̄ = 1, so speeds are already in sqrt(g d̄).
+    // g = 1 and d̄ = 1, so speeds are already in sqrt(g d̄); the only
+    // arithmetic is sqrt(v²) and a division by sqrt(1), exact to an ulp
+    // (1e-15 is a few ulps at these magnitudes).
     let (bearing, rattling, rattlers) = speeds_by_load(&sim, 1.0, 1.0);
     assert_eq!(rattlers, 1);
     assert!((bearing - 2e-3).abs() < 1e-15, "{bearing}");

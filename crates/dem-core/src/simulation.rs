@@ -494,27 +494,33 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
         self.kinetic_energy() + self.gravitational_energy() + self.elastic_energy()
     }
 
-    /// Number of touching contacts (pairs and walls) at the current positions.
-    pub fn contact_count(&self) -> usize {
+    /// Calls `visit(i, Some(j))` for every touching listed pair and
+    /// `visit(i, None)` for every touching wall, at the current positions.
+    fn for_each_touching(&self, mut visit: impl FnMut(usize, Option<usize>)) {
         let p = &self.particles;
         let l = &self.list;
-        let mut c = 0;
         for i in 0..p.len() {
             for k in l.offsets[i] as usize..l.offsets[i + 1] as usize {
                 let j = l.partners[k] as usize;
                 let d = self.domain.separation(&p.position[i], &p.position[j]);
                 let s = p.radius[i] + p.radius[j];
                 if S::norm_squared(&d) < s * s {
-                    c += 1;
+                    visit(i, Some(j));
                 }
             }
             for k in l.wall_offsets[i] as usize..l.wall_offsets[i + 1] as usize {
                 let wall = &self.domain.walls[l.wall_ids[k] as usize];
                 if wall.distance(&p.position[i]) < p.radius[i] {
-                    c += 1;
+                    visit(i, None);
                 }
             }
         }
+    }
+
+    /// Number of touching contacts (pairs and walls) at the current positions.
+    pub fn contact_count(&self) -> usize {
+        let mut c = 0;
+        self.for_each_touching(|_, _| c += 1);
         c
     }
 
@@ -523,24 +529,13 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
     /// pass over the neighbour list (O(N), for diagnostics such as the bed
     /// preparation's rattler test).
     pub fn contacts_per_particle(&self) -> Vec<u32> {
-        let p = &self.particles;
-        let l = &self.list;
-        let mut count = vec![0u32; p.len()];
-        for i in 0..p.len() {
-            for k in l.offsets[i] as usize..l.offsets[i + 1] as usize {
-                let j = l.partners[k] as usize;
-                let d = self.domain.separation(&p.position[i], &p.position[j]);
-                let s = p.radius[i] + p.radius[j];
-                if S::norm_squared(&d) < s * s {
-                    count[i] += 1;
-                    count[j] += 1;
-                }
+        let mut count = vec![0u32; self.particles.len()];
+        self.for_each_touching(|i, j| {
+            count[i] += 1;
+            if let Some(j) = j {
+                count[j] += 1;
             }
-            for k in l.wall_offsets[i] as usize..l.wall_offsets[i + 1] as usize {
-                let wall = &self.domain.walls[l.wall_ids[k] as usize];
-                count[i] += (wall.distance(&p.position[i]) < p.radius[i]) as u32;
-            }
-        }
+        });
         count
     }
 
