@@ -2,10 +2,7 @@
 
 use std::ops::ControlFlow;
 
-use contact_laws::{
-    ContactLaw, Hertzian, Hookean, LawSpec, LawVisitor, NormalKind, PowerLaw, Viscous,
-    binary_collision,
-};
+use contact_laws::{ContactLaw, LawSpec, LawVisitor};
 use dem_core::{Config, Parallelism, Simulation, Space};
 
 use crate::Bed;
@@ -61,50 +58,19 @@ pub struct Progress {
 }
 
 /// Contact time of a head-on collision of two grains of diameter `d` and
-/// mass `m` at relative speed `v` under `law` (numerically, for any α).
+/// mass `m` at relative speed `v` under `law` (numerically, for any α, with
+/// the law's own dashpot; a collision the dashpot captures takes its
+/// undamped contact time).
 pub fn contact_time<S: Space>(law: &LawSpec, d: f64, m: f64, v: f64) -> f64 {
-    let damping = Viscous {
-        gamma_n: law.gamma_n,
-    };
     let m_eff = 0.5 * m;
-    match law.normal_kind() {
-        NormalKind::Hookean => {
-            binary_collision::<S, _>(
-                &Hookean {
-                    modulus: law.modulus,
-                },
-                &damping,
-                d,
-                m_eff,
-                v,
-            )
-            .duration
-        }
-        NormalKind::Hertzian => {
-            binary_collision::<S, _>(
-                &Hertzian {
-                    modulus: law.modulus,
-                },
-                &damping,
-                d,
-                m_eff,
-                v,
-            )
-            .duration
-        }
-        NormalKind::PowerLaw => {
-            binary_collision::<S, _>(
-                &PowerLaw {
-                    modulus: law.modulus,
-                    alpha: law.alpha,
-                },
-                &damping,
-                d,
-                m_eff,
-                v,
-            )
-            .duration
-        }
+    let damped = law
+        .binary_collision::<S>(d, m_eff, v, false)
+        .map_or(f64::NAN, |c| c.duration);
+    if damped.is_finite() {
+        damped
+    } else {
+        law.binary_collision::<S>(d, m_eff, v, true)
+            .map_or(f64::NAN, |c| c.duration)
     }
 }
 
@@ -114,7 +80,17 @@ pub fn contact_time<S: Space>(law: &LawSpec, d: f64, m: f64, v: f64) -> f64 {
 pub fn settle<S: Space>(
     spec: &BedSpec,
     parallelism: Parallelism,
-    progress: impl FnMut(&Progress),
+    mut progress: impl FnMut(&Progress),
+) -> Result<Bed<S>, BedError> {
+    settle_with::<S>(spec, parallelism, &mut progress)
+}
+
+/// [`settle`] with the progress callback behind a reference, so that the
+/// engine is instantiated once per space, not once per caller's closure.
+fn settle_with<S: Space>(
+    spec: &BedSpec,
+    parallelism: Parallelism,
+    progress: &mut dyn FnMut(&Progress),
 ) -> Result<Bed<S>, BedError> {
     spec.validate()?;
     spec.law.visit::<S, _>(Settler {
@@ -333,4 +309,21 @@ impl<F: FnMut(&Progress)> Runner<'_, F> {
         self.steps += taken;
         Ok(stopped)
     }
+}
+
+/// The settling entry points instantiated here, once, for both spaces (see
+/// `intruder::run::instances`: shared generics let test binaries and tools
+/// reuse them instead of compiling the engine again per law).
+#[doc(hidden)]
+pub mod instances {
+    use super::*;
+    use dem_core::{Dim2, Dim3};
+
+    type Entry<S> =
+        fn(&BedSpec, Parallelism, &mut dyn FnMut(&Progress)) -> Result<Bed<S>, BedError>;
+
+    /// The settling of 2D beds.
+    pub static SETTLE_2D: Entry<Dim2> = settle_with::<Dim2>;
+    /// The settling of 3D beds.
+    pub static SETTLE_3D: Entry<Dim3> = settle_with::<Dim3>;
 }

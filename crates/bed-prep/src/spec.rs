@@ -203,18 +203,38 @@ fn positive(field: &'static str, v: f64) -> Result<(), BedError> {
     }
 }
 
-/// A law parameter error, named by its path in a bed specification.
-fn law_error(e: &contact_laws::ParameterError) -> BedError {
-    let field = match e.field {
+/// A law parameter error, named by its path in a bed specification; a
+/// choice or a missing value is written out, not as a number.
+pub(crate) fn law_error(e: &contact_laws::ParameterError, law: &LawSpec) -> BedError {
+    let field = law_field_path(e.field);
+    let value = match e.field {
+        "damping" => format!("{:?}", law.damping),
+        "tangential" => format!("{:?}", law.tangential),
+        _ if e.value.is_nan() => "(missing)".to_string(),
+        _ => e.value.to_string(),
+    };
+    invalid(field, value, e.allowed)
+}
+
+/// `law.<field>` for every field a [`LawSpec`] error can name.
+pub(crate) fn law_field_path(field: &str) -> &'static str {
+    match field {
         "modulus" => "law.modulus",
         "alpha" => "law.alpha",
+        "damping" => "law.damping",
         "gamma_n" => "law.gamma_n",
+        "restitution" => "law.restitution",
         "mu" => "law.mu",
+        "tangential" => "law.tangential",
         "stiffness_ratio" => "law.stiffness_ratio",
         "gamma_t" => "law.gamma_t",
+        "poisson" => "law.poisson",
+        "tangential_damping" => "law.tangential_damping",
+        "rolling.stiffness" => "law.rolling.stiffness",
+        "rolling.damping" => "law.rolling.damping",
+        "rolling.mu" => "law.rolling.mu",
         _ => "law",
-    };
-    invalid(field, e.value, e.allowed)
+    }
 }
 
 impl BedSpec {
@@ -304,7 +324,17 @@ impl BedSpec {
         }
         positive("density", self.density)?;
         positive("gravity", self.gravity)?;
-        self.law.validate().map_err(|e| law_error(&e))?;
+        self.law.validate().map_err(|e| law_error(&e, &self.law))?;
+        if self.dimension == 2
+            && self.law.tangential == contact_laws::TangentialForm::Mindlin
+            && self.law.needs_spin()
+        {
+            return Err(invalid(
+                "law.tangential",
+                "\"mindlin\"",
+                "\"linear\" in 2D (\"mindlin\" needs a sphere contact, dimension 3)",
+            ));
+        }
         match &self.sizes {
             SizeDistribution::Bidisperse {
                 diameter,

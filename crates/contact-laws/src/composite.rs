@@ -1,27 +1,20 @@
 //! [`Contact`]: a law composed as normal law × normal damping × tangential law.
 
-use crate::damping::NormalDamping;
+use crate::damping::{DampingInput, NormalDamping};
 use crate::law::{ContactForce, ContactInput, ContactLaw};
 use crate::normal::NormalLaw;
 use crate::space::Space;
-use crate::tangential::TangentialLaw;
+use crate::tangential::{TangentialInput, TangentialLaw};
 
 /// A contact law built from an elastic normal law `N`, a normal damping `D`
 /// and a tangential law `T`:
-/// `f_n = f_el(δ) + f_d(v_n)`, `f_t = T(ξ, v_t; μ f_n, k_n = f_el/δ)`.
+/// `f_n = f_el(δ) − η_n v_n`, `f_t = T(ξ, v_t; μ f_n, k_n = f_el/δ, η_n)`.
 ///
 /// ```
 /// use contact_laws::{Contact, ContactInput, ContactLaw, CundallStrack, Dim2, Hookean, Vec2, Viscous};
 /// let law = Contact::new(Hookean::new(785.0)?, Viscous::new(2.0)?, CundallStrack::new(0.5)?);
-/// let input = ContactInput::<Dim2> {
-///     overlap: 0.01,
-///     normal: Vec2::new(0.0, 1.0),
-///     relative_velocity: Vec2::new(0.1, -0.2),
-///     pair_diameter: 1.0,
-///     effective_mass: 0.4,
-///     radii: [0.5, 0.5],
-///     dt: 1e-3,
-/// };
+/// let mut input = ContactInput::<Dim2>::at_rest(0.01, Vec2::new(0.0, 1.0), [0.5, 0.5], 0.4);
+/// input.relative_velocity = Vec2::new(0.1, -0.2);
 /// let mut spring = Default::default();
 /// let f = law.force(&input, &mut spring);
 /// // f_n = K δ − γ m v_n = 7.85 + 0.16
@@ -66,31 +59,39 @@ where
             .normal
             .secant_stiffness::<S>(c.overlap, c.pair_diameter);
         let v_n = S::dot(&c.relative_velocity, &c.normal);
-        let f_n = kn * c.overlap + self.damping.force(v_n, c.effective_mass);
+        let damping = DampingInput {
+            overlap: c.overlap,
+            pair_diameter: c.pair_diameter,
+            effective_mass: c.effective_mass,
+            stiffness: kn,
+        };
+        let eta = self.damping.coefficient(&damping);
+        let f_n = kn * c.overlap + -eta * v_n;
         let tangential = if T::ACTIVE {
-            self.tangential.force(
-                &c.normal,
-                &c.relative_velocity,
-                f_n,
-                kn,
-                c.effective_mass,
-                c.dt,
-                history,
-            )
+            let input = TangentialInput {
+                normal: c.normal,
+                relative_velocity: c.relative_velocity,
+                normal_force: f_n,
+                normal_stiffness: kn,
+                normal_damping: eta,
+                damping_scale: self.damping.tangential_scale(&damping),
+                overlap: c.overlap,
+                pair_diameter: c.pair_diameter,
+                effective_mass: c.effective_mass,
+                dt: c.dt,
+            };
+            self.tangential.force(&input, history)
         } else {
             S::zero()
         };
-        ContactForce {
-            normal: f_n,
-            tangential,
-        }
+        ContactForce::new(f_n, tangential)
     }
 
     fn elastic_energy(&self, overlap: f64, pair_diameter: f64, history: &T::History) -> f64 {
         let normal = self.normal.energy::<S>(overlap, pair_diameter);
         if T::ACTIVE {
             let kn = self.normal.secant_stiffness::<S>(overlap, pair_diameter);
-            normal + self.tangential.energy(kn, history)
+            normal + self.tangential.energy(overlap, pair_diameter, kn, history)
         } else {
             normal
         }

@@ -1,5 +1,6 @@
 //! The [`ContactLaw`] plugin trait.
 
+use crate::kind::Kind;
 use crate::space::Space;
 
 /// What a law sees of one contact, in the frame of body `i` (body `j` feels
@@ -14,27 +15,66 @@ pub struct ContactInput<S: Space> {
     /// (translation plus spin). Its normal part `v·n` is negative while the
     /// bodies approach.
     pub relative_velocity: S::Vector,
-    /// Pair diameter `d_ij = 2 d_i d_j/(d_i + d_j)` (`2 d_i` against a wall).
+    /// Relative spin `ω_i − ω_j` (`ω_i` against a wall), for rolling
+    /// resistance; zero for laws without tangential forces.
+    pub relative_spin: S::Angular,
+    /// Pair diameter `d_ij = 2 d_i d_j/(d_i + d_j)` (`2 d_i` against a wall);
+    /// the effective radius is `R_eff = d_ij/4`.
     pub pair_diameter: f64,
     /// Effective mass `m_i m_j/(m_i + m_j)` (`m_i` against a fixed wall).
     pub effective_mass: f64,
-    /// Radii `[r_i, r_j]` of the two bodies (`r_j = ∞` for a wall), so a law
-    /// can treat some pairs apart (see [`crate::BySize`]).
+    /// Radii `[r_i, r_j]` of the two bodies (`r_j = ∞` for a wall).
     pub radii: [f64; 2],
+    /// Kinds of the two bodies (the wall's kind for a wall contact). The
+    /// engine fills them only for laws with [`ContactLaw::KINDS`] `> 1`;
+    /// otherwise both are [`Kind::GRAIN`].
+    pub kinds: [Kind; 2],
     /// Time step, for laws that integrate a history (tangential springs).
     pub dt: f64,
 }
 
-/// The force a law puts on body `i`: `normal · n + tangential`.
+impl<S: Space> ContactInput<S> {
+    /// Two grains at rest (no relative motion) touching with `overlap`, for
+    /// examples and tests: pair diameter from the radii, `dt = 1e-3`.
+    pub fn at_rest(overlap: f64, normal: S::Vector, radii: [f64; 2], effective_mass: f64) -> Self {
+        Self {
+            overlap,
+            normal,
+            relative_velocity: S::zero(),
+            relative_spin: S::zero_angular(),
+            pair_diameter: crate::pair_diameter(radii[0], radii[1]),
+            effective_mass,
+            radii,
+            kinds: [Kind::GRAIN; 2],
+            dt: 1e-3,
+        }
+    }
+}
+
+/// The force a law puts on body `i`: `normal · n + tangential`, and a pure
+/// torque (rolling resistance).
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct ContactForce<S: Space> {
     /// Signed normal force along `n` (positive: repulsive).
     pub normal: f64,
     /// Tangential force, perpendicular to `n` (zero for frictionless laws).
     pub tangential: S::Vector,
+    /// A torque on `i` that comes with no force (rolling resistance); `j`
+    /// feels `−torque`. Read by the engine only when [`ContactLaw::TORQUE`].
+    pub torque: S::Angular,
 }
 
 impl<S: Space> ContactForce<S> {
+    /// A force with no pure torque.
+    #[inline(always)]
+    pub fn new(normal: f64, tangential: S::Vector) -> Self {
+        Self {
+            normal,
+            tangential,
+            torque: S::zero_angular(),
+        }
+    }
+
     /// The force vector on body `i`.
     #[inline(always)]
     pub fn total(&self, normal: &S::Vector) -> S::Vector {
@@ -62,22 +102,36 @@ pub trait ContactLaw<S: Space>: Send + Sync {
     /// torques and the tangential relative velocity entirely.
     const TANGENTIAL: bool;
 
+    /// Whether the law can produce a pure torque ([`ContactForce::torque`],
+    /// rolling resistance). Needs [`ContactLaw::TANGENTIAL`] (spin).
+    const TORQUE: bool = false;
+
+    /// How many body kinds the law tells apart (a [`crate::PairTable`]).
+    /// With 1 (the default) the engine does not read kinds at all; above 1
+    /// it passes them in [`ContactInput::kinds`] and refuses bodies or walls
+    /// of a kind `>= KINDS`.
+    const KINDS: usize = 1;
+
     /// The force on body `i` for one contact, updating `history`.
     fn force(&self, contact: &ContactInput<S>, history: &mut Self::History) -> ContactForce<S>;
 
-    /// Elastic energy stored in a contact (normal and tangential springs),
-    /// used for energy diagnostics.
+    /// Elastic energy stored in a contact (normal, tangential and rolling
+    /// springs), used for energy diagnostics.
     fn elastic_energy(&self, overlap: f64, pair_diameter: f64, history: &Self::History) -> f64;
+
     /// [`ContactLaw::elastic_energy`] for a contact between bodies of radii
-    /// `[r_i, r_j]` (`r_j = ∞` for a wall). The default derives the pair
-    /// diameter and calls `elastic_energy`; laws that depend on more than
-    /// the pair diameter (such as [`crate::BySize`]) override it.
+    /// `[r_i, r_j]` (`r_j = ∞` for a wall) and kinds `kinds`. The default
+    /// derives the pair diameter and calls `elastic_energy`; laws that
+    /// depend on more than the pair diameter (such as [`crate::PairTable`])
+    /// override it.
     fn elastic_energy_between(
         &self,
         overlap: f64,
         radii: [f64; 2],
+        kinds: [Kind; 2],
         history: &Self::History,
     ) -> f64 {
+        let _ = kinds;
         let pair_diameter = if radii[1].is_finite() {
             crate::pair_diameter(radii[0], radii[1])
         } else {

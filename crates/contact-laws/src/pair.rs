@@ -6,6 +6,7 @@
 //! `a_i + a_j = |x_i − x_j|` and the pair's torques conserve angular momentum
 //! exactly: `τ_i + τ_j + (x_i − x_j) × F = 0`.
 
+use crate::kind::Kind;
 use crate::law::{ContactInput, ContactLaw};
 use crate::space::Space;
 
@@ -22,6 +23,8 @@ pub struct PairState<S: Space> {
     pub angular_velocities: [S::Angular; 2],
     /// Effective mass `m_i m_j/(m_i + m_j)`.
     pub effective_mass: f64,
+    /// Kinds `[k_i, k_j]` (read by laws with [`ContactLaw::KINDS`] `> 1`).
+    pub kinds: [Kind; 2],
 }
 
 /// Forces and torques on a touching pair.
@@ -52,7 +55,7 @@ pub fn effective_mass(mass_i: f64, mass_j: f64) -> f64 {
 /// Evaluates `law` on a pair; `None` (history untouched) if they do not overlap.
 ///
 /// ```
-/// use contact_laws::{Contact, Dim3, Frictionless, Hertzian, PairState, Undamped, Vec3, pair_forces};
+/// use contact_laws::{Contact, Dim3, Frictionless, Hertzian, Kind, PairState, Undamped, Vec3, pair_forces};
 /// let law = Contact::new(Hertzian::new(1.0e4)?, Undamped, Frictionless);
 /// let state = PairState::<Dim3> {
 ///     separation: Vec3::new(0.0, 0.0, 0.99),
@@ -60,6 +63,7 @@ pub fn effective_mass(mass_i: f64, mass_j: f64) -> f64 {
 ///     velocities: [Vec3::zeros(); 2],
 ///     angular_velocities: [Vec3::zeros(); 2],
 ///     effective_mass: 0.26,
+///     kinds: [Kind::GRAIN; 2],
 /// };
 /// let f = pair_forces(&law, &state, 1e-4, &mut ()).unwrap();
 /// // f = E* d² (δ/d)^1.5 with d = 1, δ = 0.01
@@ -90,27 +94,39 @@ pub fn pair_forces<S: Space, L: ContactLaw<S>>(
     let [vi, vj] = state.velocities;
     let mut relative_velocity = vi - vj;
     let (ai, aj) = (ri - 0.5 * overlap, rj - 0.5 * overlap);
+    let mut relative_spin = S::zero_angular();
     if L::TANGENTIAL {
         let [wi, wj] = state.angular_velocities;
         // v_i + ω_i × (−a_i n) − (v_j + ω_j × (a_j n))
         relative_velocity -= S::spin_velocity(&wi, &normal) * ai;
         relative_velocity -= S::spin_velocity(&wj, &normal) * aj;
+        if L::TORQUE {
+            relative_spin = wi - wj;
+        }
     }
     let input = ContactInput {
         overlap,
         normal,
         relative_velocity,
+        relative_spin,
         pair_diameter: pair_diameter(ri, rj),
         effective_mass: state.effective_mass,
         radii: [ri, rj],
+        kinds: state.kinds,
         dt,
     };
     let f = law.force(&input, history);
     let force = f.total(&normal);
     let (torque_i, torque_j) = if L::TANGENTIAL {
-        // τ_i = (−a_i n) × F, τ_j = (a_j n) × (−F): only f_t contributes.
+        // τ_i = (−a_i n) × F, τ_j = (a_j n) × (−F): only f_t contributes;
+        // a pure torque (rolling) acts on i and, reversed, on j.
         let m = S::moment(&normal, &f.tangential);
-        (m * (-ai), m * (-aj))
+        let (ti, tj) = (m * (-ai), m * (-aj));
+        if L::TORQUE {
+            (ti + f.torque, tj - f.torque)
+        } else {
+            (ti, tj)
+        }
     } else {
         (S::zero_angular(), S::zero_angular())
     };
@@ -133,46 +149,73 @@ pub struct WallForces<S: Space> {
     pub overlap: f64,
 }
 
+/// A body near a fixed plane wall.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct WallState<S: Space> {
+    /// The wall's unit normal, pointing into the region where the body lives.
+    pub normal: S::Vector,
+    /// Signed distance of the body's centre from the plane.
+    pub distance: f64,
+    /// The body's radius.
+    pub radius: f64,
+    /// Its velocity.
+    pub velocity: S::Vector,
+    /// Its angular velocity.
+    pub angular_velocity: S::Angular,
+    /// Its mass (the effective mass against a fixed wall).
+    pub mass: f64,
+    /// Kinds `[body, wall]`.
+    pub kinds: [Kind; 2],
+}
+
 /// Evaluates `law` between a body and a fixed plane wall (infinite radius and
-/// mass: pair diameter `2 d`, effective mass `m`). `normal` is the wall's unit
-/// normal pointing into the region where the body lives and `distance` the
-/// signed distance of the body's centre from the plane. `None` if they do not
+/// mass: pair diameter `2 d`, effective mass `m`). `None` if they do not
 /// overlap.
-#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub fn wall_forces<S: Space, L: ContactLaw<S>>(
     law: &L,
-    normal: &S::Vector,
-    distance: f64,
-    radius: f64,
-    velocity: &S::Vector,
-    angular_velocity: &S::Angular,
-    mass: f64,
+    state: &WallState<S>,
     dt: f64,
     history: &mut L::History,
 ) -> Option<WallForces<S>> {
+    let WallState {
+        normal,
+        distance,
+        radius,
+        velocity,
+        angular_velocity,
+        mass,
+        kinds,
+    } = *state;
     let overlap = radius - distance;
     if overlap <= 0.0 {
         return None;
     }
     let a = radius - 0.5 * overlap;
-    let mut relative_velocity = *velocity;
+    let mut relative_velocity = velocity;
+    let mut relative_spin = S::zero_angular();
     if L::TANGENTIAL {
-        relative_velocity -= S::spin_velocity(angular_velocity, normal) * a;
+        relative_velocity -= S::spin_velocity(&angular_velocity, &normal) * a;
+        if L::TORQUE {
+            relative_spin = angular_velocity;
+        }
     }
     let input = ContactInput {
         overlap,
-        normal: *normal,
+        normal,
         relative_velocity,
+        relative_spin,
         pair_diameter: 4.0 * radius,
         effective_mass: mass,
         radii: [radius, f64::INFINITY],
+        kinds,
         dt,
     };
     let f = law.force(&input, history);
-    let force = f.total(normal);
+    let force = f.total(&normal);
     let torque = if L::TANGENTIAL {
-        S::moment(normal, &f.tangential) * (-a)
+        let t = S::moment(&normal, &f.tangential) * (-a);
+        if L::TORQUE { t + f.torque } else { t }
     } else {
         S::zero_angular()
     };

@@ -47,6 +47,7 @@ fn pair3() -> impl Strategy<Value = PairState<Dim3>> {
                 velocities: [vi * 3.0, vj * 3.0],
                 angular_velocities: [wi * 3.0, wj * 3.0],
                 effective_mass: m,
+                kinds: [Kind::GRAIN; 2],
             }
         })
 }
@@ -73,6 +74,7 @@ fn pair2() -> impl Strategy<Value = PairState<Dim2>> {
                 velocities: [vi * 3.0, vj * 3.0],
                 angular_velocities: [wi, wj],
                 effective_mass: m,
+                kinds: [Kind::GRAIN; 2],
             }
         })
 }
@@ -110,7 +112,9 @@ proptest! {
         prop_assert!(pair_forces::<Dim3, _>(&law, &p, 1e-3, &mut h).is_none());
         prop_assert_eq!(h, TangentialSpring::default());
         let r = p.radii[0];
-        let w = wall_forces(&law, &Vec3::z(), r + wall_gap, r, &p.velocities[0], &p.angular_velocities[0], 1.0, 1e-3, &mut h);
+        let ws = WallState { normal: Vec3::z(), distance: r + wall_gap, radius: r, velocity: p.velocities[0],
+            angular_velocity: p.angular_velocities[0], mass: 1.0, kinds: [Kind::GRAIN; 2] };
+        let w = wall_forces(&law, &ws, 1e-3, &mut h);
         prop_assert!(w.is_none());
     }
 
@@ -176,6 +180,7 @@ proptest! {
             velocities: [p.velocities[1], p.velocities[0]],
             angular_velocities: [p.angular_velocities[1], p.angular_velocities[0]],
             effective_mass: p.effective_mass,
+            kinds: p.kinds,
         };
         let mut h2 = TangentialSpring::default();
         let g = pair_forces::<Dim3, _>(&law, &q, 1e-3, &mut h2).unwrap();
@@ -210,6 +215,7 @@ proptest! {
             velocities: [m * p.velocities[0], m * p.velocities[1]],
             angular_velocities: [m * p.angular_velocities[0] * det, m * p.angular_velocities[1] * det],
             effective_mass: p.effective_mass,
+            kinds: p.kinds,
         };
         let mut h1 = TangentialSpring { displacement: xi_dir * 1e-3 };
         let mut h2 = TangentialSpring { displacement: m * xi_dir * 1e-3 };
@@ -234,6 +240,7 @@ proptest! {
             velocities: [m * p.velocities[0], m * p.velocities[1]],
             angular_velocities: [p.angular_velocities[0] * det, p.angular_velocities[1] * det],
             effective_mass: p.effective_mass,
+            kinds: p.kinds,
         };
         let mut h1 = TangentialSpring::default();
         let mut h2 = TangentialSpring::default();
@@ -266,7 +273,8 @@ proptest! {
                                          p in pair3(), xi in vec3(), mu in 0.0..1.0f64) {
         // Normal dashpot: f_d v_n ≤ 0.
         let d = Viscous::new(gamma).unwrap();
-        prop_assert!(d.force(v_n, m) * v_n <= 0.0);
+        let input = DampingInput { overlap: 0.01, pair_diameter: 1.0, effective_mass: m, stiffness: 50.0 };
+        prop_assert!(d.force(v_n, &input) * v_n <= 0.0);
         // Tangential: the spring energy after a step never exceeds that of the
         // uncapped update R(ξ) + v_t dt (the cap only removes energy), and the
         // rotation R keeps |ξ|.
@@ -281,7 +289,12 @@ proptest! {
             if t.norm() > 0.0 { t * (xi0.norm() / t.norm()) } else { t }
         };
         let predicted = rotated + vt * 1e-2;
-        let ft = TangentialLaw::<Dim3>::force(&tl, &n, &v, 10.0, 50.0, m, 1e-2, &mut h);
+        let input = TangentialInput::<Dim3> {
+            normal: n, relative_velocity: v, normal_force: 10.0, normal_stiffness: 50.0,
+            normal_damping: 0.0, damping_scale: 1.0, overlap: 0.01, pair_diameter: 1.0,
+            effective_mass: m, dt: 1e-2,
+        };
+        let ft = TangentialLaw::<Dim3>::force(&tl, &input, &mut h);
         prop_assert!(h.displacement.norm() <= predicted.norm() * (1.0 + 1e-12) + 1e-300);
         // The dashpot part of f_t opposes v_t: (f_t + k_t ξ) · v_t ≤ 0.
         let dashpot = ft + h.displacement * (2.0 / 7.0 * 50.0);
@@ -303,6 +316,7 @@ proptest! {
                 velocities: [v, -v],
                 angular_velocities: [v, v * 0.5],
                 effective_mass: 0.3,
+                kinds: [Kind::GRAIN; 2],
             };
             let mut h = TangentialSpring::default();
             if let Some(f) = pair_forces::<Dim3, _>(&law, &p, 1e-3, &mut h) {

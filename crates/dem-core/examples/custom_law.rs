@@ -34,10 +34,7 @@ impl<S: Space> ContactLaw<S> for CohesiveSpring {
         let v_n = S::dot(&c.relative_velocity, &c.normal);
         let normal =
             self.stiffness * c.overlap - self.cohesion - self.gamma * c.effective_mass * v_n;
-        ContactForce {
-            normal,
-            tangential: S::zero(),
-        }
+        ContactForce::new(normal, S::zero())
     }
 
     fn elastic_energy(&self, overlap: f64, _pair_diameter: f64, _: &()) -> f64 {

@@ -1,6 +1,6 @@
 //! The simulation domain: plane walls and periodic axes.
 
-use contact_laws::Space;
+use contact_laws::{Kind, Space};
 
 use crate::error::{DemError, invalid};
 
@@ -11,6 +11,9 @@ pub struct Wall<S: Space> {
     pub point: S::Vector,
     /// Unit normal pointing into the domain.
     pub normal: S::Vector,
+    /// The wall's kind, for laws that tell kinds apart ([`Kind::GRAIN`]
+    /// unless set: a body's wall contact then takes its grain law).
+    pub kind: Kind,
 }
 
 impl<S: Space> Wall<S> {
@@ -28,7 +31,13 @@ impl<S: Space> Wall<S> {
         Ok(Self {
             point,
             normal: normal * (1.0 / n2.sqrt()),
+            kind: Kind::GRAIN,
         })
+    }
+
+    /// The same wall, of kind `kind`.
+    pub fn with_kind(self, kind: Kind) -> Self {
+        Self { kind, ..self }
     }
 
     /// The wall `x_axis = value` with normal `+e_axis` (`upward = true`) or `−e_axis`.

@@ -18,7 +18,9 @@
 //! per pair. The closing pass then moves the new forces into place and
 //! completes the velocities.
 
-use contact_laws::{ContactLaw, PairState, Space, effective_mass, pair_forces, wall_forces};
+use contact_laws::{
+    ContactLaw, Kind, PairState, Space, WallState, effective_mass, pair_forces, wall_forces,
+};
 use rayon::prelude::*;
 
 use crate::domain::Wall;
@@ -81,6 +83,7 @@ pub(crate) struct State<'a, S: Space> {
     pub angular_velocity: &'a [S::Angular],
     pub radius: &'a [f64],
     pub mass: &'a [f64],
+    pub kind: &'a [Kind],
 }
 
 /// The part of an accumulator array one slab may add into: its own
@@ -271,6 +274,12 @@ fn owner_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
     let wi = state.angular_velocity[i];
     let ri = state.radius[i];
     let mi = state.mass[i];
+    // Kinds are read only by laws that tell them apart.
+    let ki = if L::KINDS > 1 {
+        state.kind[i]
+    } else {
+        Kind::GRAIN
+    };
     let mut fi = S::zero();
     let mut ti = S::zero_angular();
     for (h, &j) in history.iter_mut().zip(partners) {
@@ -298,6 +307,14 @@ fn owner_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
                 [S::zero_angular(); 2]
             },
             effective_mass: effective_mass(mi, state.mass[j]),
+            kinds: [
+                ki,
+                if L::KINDS > 1 {
+                    state.kind[j]
+                } else {
+                    Kind::GRAIN
+                },
+            ],
         };
         match pair_forces(law, &pair, dt, h) {
             Some(p) => {
@@ -321,8 +338,16 @@ fn owner_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
     }
     for (h, &w) in wall_history.iter_mut().zip(wall_ids) {
         let wall = &walls[w as usize];
-        let dist = wall.distance(&xi);
-        match wall_forces(law, &wall.normal, dist, ri, &vi, &wi, mi, dt, h) {
+        let contact = WallState {
+            normal: wall.normal,
+            distance: wall.distance(&xi),
+            radius: ri,
+            velocity: vi,
+            angular_velocity: wi,
+            mass: mi,
+            kinds: [ki, if L::KINDS > 1 { wall.kind } else { Kind::GRAIN }],
+        };
+        match wall_forces(law, &contact, dt, h) {
             Some(w) => {
                 fi += w.force;
                 if rot {

@@ -2,13 +2,14 @@
 //! skin, particles re-sorted by cell at every rebuild, and per-pair contact
 //! history carried across rebuilds by particle id.
 //!
-//! Each pair is stored once, under its *owner*: the large body of a pair of
-//! one large body (radius > 2 × the median radius, e.g. an intruder) and one
-//! grain, else the particle with the lower stable id. A pair thus keeps its
-//! orientation — and its history — however the particles are re-sorted.
-//! Cells are sized for the grains; a large body scans as many cells as its
-//! own reach needs, so an intruder ten grains wide does not make every
-//! grain's neighbourhood a hundred times larger.
+//! Each pair is stored once, under its *owner*: the wide body of a pair of
+//! one wide body (any body that is not a [`Kind::GRAIN`], e.g. the
+//! intruder) and one grain, else the particle with the lower stable id. A
+//! pair thus keeps its orientation — and its history — however the
+//! particles are re-sorted. Cells are sized for the grains; a wide body
+//! scans as many cells as its own reach needs, so an intruder ten grains
+//! wide does not make every grain's neighbourhood a hundred times larger.
+//! Which bodies are wide is the bodies' kind, never a guess from their size.
 //!
 //! The sorted particles are also cut into *slabs*: runs of whole cell layers
 //! along the slowest grid axis (z in 3D, y in 2D). A grain's partners lie in
@@ -19,7 +20,7 @@
 //! run last, one at a time. Each particle's force is thus summed in one fixed
 //! order whatever the thread count, with no per-pair reaction buffer.
 
-use contact_laws::Space;
+use contact_laws::{Kind, Space};
 use rayon::prelude::*;
 
 use crate::domain::Domain;
@@ -226,20 +227,23 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
         for x in particles.position.iter_mut() {
             domain.wrap(x);
         }
-        // Large bodies (radius > 2 × the median, e.g. an intruder) must not
-        // set the cell size: cells fit the grains, and each large body scans
-        // as many cells as its own reach needs.
+        // Wide bodies (every kind but grains, e.g. an intruder) must not set
+        // the cell size: cells fit the grains, and each wide body scans as
+        // many cells as its own reach needs.
         let r_max = particles.radius.iter().copied().fold(0.0, f64::max);
-        let large_above = 2.0 * median(&particles.radius);
-        let r_small = particles
+        let wide: Vec<bool> = particles.kind.iter().map(|&k| k != Kind::GRAIN).collect();
+        let r_grain = particles
             .radius
             .iter()
-            .copied()
-            .filter(|&r| r <= large_above)
+            .zip(&wide)
+            .filter(|(_, w)| !**w)
+            .map(|(&r, _)| r)
             .fold(0.0, f64::max);
+        // With no grains at all, the bodies themselves size the cells.
+        let r_small = if r_grain > 0.0 { r_grain } else { r_max };
         let cutoff = 2.0 * r_small + skin;
-        for &r in &particles.radius {
-            if r > large_above {
+        for (&r, &w) in particles.radius.iter().zip(&wide) {
+            if w {
                 for a in 0..S::DIM {
                     if let Some((lo, hi)) = domain.periodic_bounds(a)
                         && hi - lo < 2.0 * (r + r_max + skin)
@@ -323,7 +327,7 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
         let pos = &particles.position;
         let rad = &particles.radius;
         let ids = &particles.id;
-        let large: Vec<bool> = rad.iter().map(|&r| r > large_above).collect();
+        let large: Vec<bool> = particles.kind.iter().map(|&k| k != Kind::GRAIN).collect();
         let large = &large;
         // Cell width actually used (≥ cutoff), for the reach of large bodies.
         let min_width = (0..S::DIM)
@@ -590,15 +594,6 @@ fn candidates<S: Space>(
 }
 
 /// Median of `v` (0 for an empty slice).
-fn median(v: &[f64]) -> f64 {
-    if v.is_empty() {
-        return 0.0;
-    }
-    let mut w = v.to_vec();
-    let mid = w.len() / 2;
-    *w.select_nth_unstable_by(mid, f64::total_cmp).1
-}
-
 struct OldLists<H> {
     partner_ids: Vec<u32>,
     local_of_id: Vec<u32>,

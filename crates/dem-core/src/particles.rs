@@ -1,6 +1,6 @@
 //! Struct-of-arrays particle storage with stable ids.
 
-use contact_laws::Space;
+use contact_laws::{Kind, Space};
 
 use crate::error::{DemError, check_positive, invalid};
 
@@ -31,6 +31,9 @@ pub struct Particles<S: Space> {
     pub(crate) mass: Vec<f64>,
     pub(crate) inv_mass: Vec<f64>,
     pub(crate) inv_inertia: Vec<f64>,
+    /// What each body is (grain, intruder, …): sets its neighbour reach
+    /// and, for laws that tell kinds apart, its contact law.
+    pub(crate) kind: Vec<Kind>,
     /// `index[id]` = current position in the arrays.
     pub(crate) index: Vec<u32>,
 }
@@ -55,11 +58,12 @@ impl<S: Space> Particles<S> {
             mass: Vec::new(),
             inv_mass: Vec::new(),
             inv_inertia: Vec::new(),
+            kind: Vec::new(),
             index: Vec::new(),
         }
     }
 
-    /// Adds a particle (radius and mass finite and > 0, finite position and
+    /// Adds a grain (radius and mass finite and > 0, finite position and
     /// velocity); returns its stable id. Its moment of inertia is that of a
     /// uniform disk (2D) or sphere (3D).
     pub fn push(
@@ -68,6 +72,20 @@ impl<S: Space> Particles<S> {
         velocity: S::Vector,
         radius: f64,
         mass: f64,
+    ) -> Result<u32, DemError> {
+        self.push_kind(position, velocity, radius, mass, Kind::GRAIN)
+    }
+
+    /// [`Particles::push`] for a body of kind `kind`. Every body that is not
+    /// a [`Kind::GRAIN`] scans its neighbours by its own reach (the cell
+    /// grid is sized for the grains), whatever its size.
+    pub fn push_kind(
+        &mut self,
+        position: S::Vector,
+        velocity: S::Vector,
+        radius: f64,
+        mass: f64,
+        kind: Kind,
     ) -> Result<u32, DemError> {
         check_positive("radius", radius)?;
         check_positive("mass", mass)?;
@@ -91,6 +109,7 @@ impl<S: Space> Particles<S> {
         self.inv_mass.push(1.0 / mass);
         self.inv_inertia
             .push(1.0 / (S::INERTIA_FACTOR * mass * radius * radius));
+        self.kind.push(kind);
         Ok(id)
     }
 
@@ -141,6 +160,10 @@ impl<S: Space> Particles<S> {
     pub fn masses(&self) -> &[f64] {
         &self.mass
     }
+    /// Kinds.
+    pub fn kinds(&self) -> &[Kind] {
+        &self.kind
+    }
     /// Moments of inertia about the centre (`½ m r²` disk, `⅖ m r²` sphere).
     pub fn inertia(&self, index: usize) -> f64 {
         1.0 / self.inv_inertia[index]
@@ -175,6 +198,7 @@ impl<S: Space> Particles<S> {
         apply(&mut self.mass, order);
         apply(&mut self.inv_mass, order);
         apply(&mut self.inv_inertia, order);
+        apply(&mut self.kind, order);
         for (k, &id) in self.id.iter().enumerate() {
             self.index[id as usize] = k as u32;
         }

@@ -284,6 +284,9 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
     }
 
     fn rebuild_list(&mut self) -> Result<(), DemError> {
+        if L::KINDS > 1 {
+            self.check_kinds()?;
+        }
         self.list.rebuild(
             &mut self.particles,
             &self.domain,
@@ -293,6 +296,22 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
         self.reference.clone_from(&self.particles.position);
         self.stale = false;
         Ok(())
+    }
+
+    /// Every body's and wall's kind must have a law (`< L::KINDS`).
+    fn check_kinds(&self) -> Result<(), DemError> {
+        let bad_body = self.particles.kind.iter().find(|k| k.index() >= L::KINDS);
+        let bad_wall = self
+            .domain
+            .walls
+            .iter()
+            .map(|w| &w.kind)
+            .find(|k| k.index() >= L::KINDS);
+        match (bad_body, bad_wall) {
+            (Some(k), _) => Err(invalid("body kind", k.0, "below the law's number of kinds")),
+            (None, Some(k)) => Err(invalid("wall kind", k.0, "below the law's number of kinds")),
+            (None, None) => Ok(()),
+        }
     }
 
     /// Contact forces at the current positions, then (if `kick`) the closing
@@ -308,6 +327,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             angular_velocity: &p.angular_velocity,
             radius: &p.radius,
             mass: &p.mass,
+            kind: &p.kind,
         };
         let start = Instant::now();
         let peak = if self.domain.any_periodic() {
@@ -470,6 +490,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
                     e += self.law.elastic_energy_between(
                         overlap,
                         [p.radius[i], p.radius[j]],
+                        [p.kind[i], p.kind[j]],
                         &l.history[k],
                     );
                 }
@@ -481,6 +502,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
                     e += self.law.elastic_energy_between(
                         overlap,
                         [p.radius[i], f64::INFINITY],
+                        [p.kind[i], wall.kind],
                         &l.wall_history[k],
                     );
                 }
@@ -547,7 +569,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
     /// tangential springs. Meant for diagnostics (stress, coordination,
     /// snapshots), not for the time loop.
     pub fn contacts(&self) -> Vec<ContactRecord<S>> {
-        use contact_laws::{PairState, effective_mass, pair_forces, wall_forces};
+        use contact_laws::{PairState, WallState, effective_mass, pair_forces, wall_forces};
         let p = &self.particles;
         let l = &self.list;
         let dt = self.config.dt;
@@ -561,6 +583,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
                     velocities: [p.velocity[i], p.velocity[j]],
                     angular_velocities: [p.angular_velocity[i], p.angular_velocity[j]],
                     effective_mass: effective_mass(p.mass[i], p.mass[j]),
+                    kinds: [p.kind[i], p.kind[j]],
                 };
                 let mut h = l.history[k];
                 if let Some(f) = pair_forces(&self.law, &state, dt, &mut h) {
@@ -578,17 +601,16 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
                 let w = l.wall_ids[k] as usize;
                 let wall = &self.domain.walls[w];
                 let mut h = l.wall_history[k];
-                if let Some(f) = wall_forces(
-                    &self.law,
-                    &wall.normal,
-                    wall.distance(&p.position[i]),
-                    p.radius[i],
-                    &p.velocity[i],
-                    &p.angular_velocity[i],
-                    p.mass[i],
-                    dt,
-                    &mut h,
-                ) {
+                let contact = WallState {
+                    normal: wall.normal,
+                    distance: wall.distance(&p.position[i]),
+                    radius: p.radius[i],
+                    velocity: p.velocity[i],
+                    angular_velocity: p.angular_velocity[i],
+                    mass: p.mass[i],
+                    kinds: [p.kind[i], wall.kind],
+                };
+                if let Some(f) = wall_forces(&self.law, &contact, dt, &mut h) {
                     out.push(ContactRecord {
                         i,
                         partner: Partner::Wall(w),

@@ -5,8 +5,8 @@ mod common;
 use std::ops::ControlFlow;
 
 use contact_laws::{
-    Contact, ContactLaw, CundallStrack, Frictionless, Hertzian, Hookean, PairState, Undamped,
-    Viscous, effective_mass, pair_forces, wall_forces,
+    Contact, ContactLaw, CundallStrack, Frictionless, Hertzian, Hookean, Kind, PairState, Undamped,
+    Viscous, WallState, effective_mass, pair_forces, wall_forces,
 };
 use dem_core::{Config, Dim2, Dim3, Domain, Parallelism, Particles, Simulation, Space, Wall};
 use rand::{Rng, SeedableRng};
@@ -67,6 +67,7 @@ fn brute<S: Space, L: ContactLaw<S>>(
                 velocities: [v[i], v[j]],
                 angular_velocities: [w[i], w[j]],
                 effective_mass: effective_mass(m[i], m[j]),
+                kinds: [p.kinds()[i], p.kinds()[j]],
             };
             if let Some(pf) = pair_forces(law, &state, dt, &mut L::History::default()) {
                 f[i] += pf.force;
@@ -76,17 +77,16 @@ fn brute<S: Space, L: ContactLaw<S>>(
             }
         }
         for wall in dom.walls() {
-            if let Some(wf) = wall_forces(
-                law,
-                &wall.normal,
-                wall.distance(&x[i]),
-                r[i],
-                &v[i],
-                &w[i],
-                m[i],
-                dt,
-                &mut L::History::default(),
-            ) {
+            let contact = WallState {
+                normal: wall.normal,
+                distance: wall.distance(&x[i]),
+                radius: r[i],
+                velocity: v[i],
+                angular_velocity: w[i],
+                mass: m[i],
+                kinds: [p.kinds()[i], wall.kind],
+            };
+            if let Some(wf) = wall_forces(law, &contact, dt, &mut L::History::default()) {
                 f[i] += wf.force;
                 t[i] += wf.torque;
             }
@@ -203,11 +203,21 @@ fn a_large_intruder_among_grains_matches_brute_force() {
             *s = rng.random_range(-2.0..2.0);
         }
         // Straddling the periodic boundary, to exercise the wide periodic scan.
-        p.push(
+        p.push_kind(
             dem_core::Vec2::new(0.5, 10.0),
             dem_core::Vec2::new(0.3, -2.0),
             4.0,
             50.0,
+            Kind::INTRUDER,
+        )
+        .unwrap();
+        // And one no bigger than a grain: wide by kind, not by size.
+        p.push_kind(
+            dem_core::Vec2::new(20.0, 10.0),
+            dem_core::Vec2::new(0.0, -1.0),
+            0.5,
+            1.0,
+            Kind::INTRUDER,
         )
         .unwrap();
         let mut cfg = Config::<Dim2>::new(1e-3).with_parallelism(Parallelism::Threads(2));
@@ -232,11 +242,12 @@ fn a_large_intruder_among_grains_matches_brute_force() {
         Frictionless,
     );
     let mut p = random_grains::<Dim3>(1500, w, h, 9);
-    p.push(
+    p.push_kind(
         dem_core::Vec3::new(6.0, 11.5, 6.0),
         dem_core::Vec3::new(0.0, 0.0, -1.0),
         2.5,
         100.0,
+        Kind::INTRUDER,
     )
     .unwrap();
     let mut cfg = Config::<Dim3>::new(1e-3).with_parallelism(Parallelism::Threads(2));
@@ -253,11 +264,12 @@ fn a_large_intruder_is_tracked_through_rebuilds() {
     let (w, h) = (30.0, 30.0);
     let law = Contact::new(Hookean::new(785.0).unwrap(), Undamped, Frictionless);
     let mut p = common::lattice_pack::<Dim2>(20, 14, 1.45, 0.8, 0.5, 6);
-    p.push(
+    p.push_kind(
         dem_core::Vec2::new(15.0, 24.5),
         dem_core::Vec2::new(0.0, -3.0),
         3.5,
         40.0,
+        Kind::INTRUDER,
     )
     .unwrap();
     let cfg = Config::<Dim2>::new(1e-3)
@@ -355,11 +367,12 @@ fn fully_periodic_boxes_match_brute_force_at_every_slab_count() {
         }
         let mut p = random_grains::<Dim3>((w * w * h * 0.9) as usize, w, h, seed);
         if h > 6.0 {
-            p.push(
+            p.push_kind(
                 dem_core::Vec3::new(3.0, 3.0, 0.2),
                 dem_core::Vec3::new(0.0, 0.0, -1.0),
                 1.5,
                 30.0,
+                Kind::INTRUDER,
             )
             .unwrap();
         }
@@ -393,11 +406,12 @@ fn fully_periodic_2d_boxes_match_brute_force() {
             .unwrap();
         let mut p = random_grains::<Dim2>((w * h * 0.8) as usize, w, h, seed);
         if h > 6.5 {
-            p.push(
+            p.push_kind(
                 dem_core::Vec2::new(10.0, 0.3),
                 dem_core::Vec2::new(0.5, -1.0),
                 1.5,
                 10.0,
+                Kind::INTRUDER,
             )
             .unwrap();
         }

@@ -145,17 +145,10 @@ pub fn run_impact_with<S: Space>(
         parallelism,
         snapshots,
     };
-    match &spec.intruder.law {
-        None => spec.bed.law.visit::<S, _>(runner)?,
-        Some(large) => {
-            // Halfway between the largest grain and the intruder: only
-            // intruder contacts are above it (validate ensures D > d_max).
-            let radius_above = 0.25 * (spec.largest_grain_diameter() + spec.intruder.diameter);
-            spec.bed
-                .law
-                .visit_by_size::<S, _>(large, radius_above, runner)?
-        }
-    }
+    // One law per kind pair: the intruder's contacts take the intruder law
+    // (the grain law when the scene gives none), whatever its size.
+    let intruder_law = spec.intruder.law.as_ref().unwrap_or(&spec.bed.law);
+    spec.bed.law.visit_table::<S, _>(intruder_law, runner)?
 }
 
 struct Runner<'a, S: Space> {
@@ -228,11 +221,12 @@ fn impact<S: Space, L: ContactLaw<S>>(
     let x0 = launch_position(spec, bed);
     let mass = spec.intruder_mass();
     let v0 = spec.intruder.speed;
-    let id = particles.push(
+    let id = particles.push_kind(
         x0,
         S::from_fn(|k| if k == up { -v0 } else { 0.0 }),
         big_r,
         mass,
+        contact_laws::Kind::INTRUDER,
     )?;
 
     let g = spec.bed.gravity;
@@ -433,4 +427,27 @@ mod tests {
         assert!(energy_runaway(energy_excess(f64::NAN, 100.0, 10.0)));
         assert!(energy_runaway(energy_excess(f64::INFINITY, 100.0, 10.0)));
     }
+}
+
+/// The impact entry points instantiated here, once, for both spaces. With
+/// shared generics (rustc's default at opt-level ≤ 1, as in this
+/// workspace's dev and test profiles) every test binary and tool reuses
+/// this code instead of compiling the engine again for each of the laws a
+/// [`contact_laws::LawSpec`] can select.
+#[doc(hidden)]
+pub mod instances {
+    use super::*;
+    use dem_core::{Dim2, Dim3};
+
+    type Entry<S> = fn(
+        &ImpactSpec,
+        &Bed<S>,
+        Parallelism,
+        Option<Snapshots<'_>>,
+    ) -> Result<ImpactRecord, ImpactError>;
+
+    /// `run_impact_with::<Dim2>`.
+    pub static RUN_2D: Entry<Dim2> = run_impact_with::<Dim2>;
+    /// `run_impact_with::<Dim3>`.
+    pub static RUN_3D: Entry<Dim3> = run_impact_with::<Dim3>;
 }

@@ -185,14 +185,6 @@ impl ImpactSpec {
         positive("intruder.diameter", i.diameter)?;
         positive("intruder.density", i.density)?;
         positive("intruder.speed", i.speed)?;
-        let d_max = self.largest_grain_diameter();
-        if i.diameter < d_max {
-            return Err(invalid(
-                "intruder.diameter",
-                i.diameter,
-                ">= the largest grain diameter",
-            ));
-        }
         let need = self.bed.dimension as usize - 1;
         if i.lateral.len() < need
             || i.lateral
@@ -232,19 +224,38 @@ impl ImpactSpec {
             return Err(invalid("stop.max_steps", 0, ">= 1"));
         }
         if let Some(law) = &self.intruder.law {
-            law.validate().map_err(|e| intruder_law_error(&e))?;
-            if law.alpha != self.bed.law.alpha {
+            law.validate().map_err(|e| intruder_law_error(&e, law))?;
+            // One law type per scene (the kind table holds laws of one type).
+            let bed = &self.bed.law;
+            if law.alpha != bed.alpha {
                 return Err(invalid(
                     "intruder.law.alpha",
                     law.alpha,
                     "equal to bed.law.alpha (one normal law per scene)",
                 ));
             }
-            if i.diameter <= d_max {
+            if law.damping != bed.damping {
                 return Err(invalid(
-                    "intruder.diameter",
-                    i.diameter,
-                    "> the largest grain diameter when intruder.law is given",
+                    "intruder.law.damping",
+                    format!("{:?}", law.damping),
+                    "equal to bed.law.damping (one law type per scene)",
+                ));
+            }
+            if (law.needs_spin() || bed.needs_spin()) && law.tangential != bed.tangential {
+                return Err(invalid(
+                    "intruder.law.tangential",
+                    format!("{:?}", law.tangential),
+                    "equal to bed.law.tangential (one law type per scene)",
+                ));
+            }
+            if self.bed.dimension == 2
+                && law.tangential == contact_laws::TangentialForm::Mindlin
+                && law.needs_spin()
+            {
+                return Err(invalid(
+                    "intruder.law.tangential",
+                    "\"mindlin\"",
+                    "\"linear\" in 2D (\"mindlin\" needs a sphere contact, dimension 3)",
                 ));
             }
         }
@@ -266,10 +277,19 @@ impl ImpactSpec {
 }
 
 /// Names an intruder-law parameter error by its scene path.
-fn intruder_law_error(e: &contact_laws::ParameterError) -> ImpactError {
+fn intruder_law_error(
+    e: &contact_laws::ParameterError,
+    law: &contact_laws::LawSpec,
+) -> ImpactError {
+    let value = match e.field {
+        "damping" => format!("{:?}", law.damping),
+        "tangential" => format!("{:?}", law.tangential),
+        _ if e.value.is_nan() => "(missing)".to_string(),
+        _ => e.value.to_string(),
+    };
     ImpactError::InvalidParameter {
         field: format!("intruder.law.{}", e.field),
-        value: e.value.to_string(),
+        value,
         allowed: e.allowed,
     }
 }

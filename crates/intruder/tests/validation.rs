@@ -17,8 +17,13 @@ fn bad_scenes_name_the_field() {
     t.intruder.speed = 0.0;
     assert_eq!(field(t), "intruder.speed");
     let mut t = s.clone();
-    t.intruder.diameter = 1.0; // smaller than the 1.4 d grains
+    t.intruder.diameter = -1.0;
     assert_eq!(field(t), "intruder.diameter");
+    // An intruder smaller than the grains is fine: it is the intruder by
+    // kind, not by size.
+    let mut t = s.clone();
+    t.intruder.diameter = 1.0;
+    t.validate().unwrap();
     let mut t = s.clone();
     t.intruder.density = f64::NAN;
     assert_eq!(field(t), "intruder.density");
@@ -60,6 +65,23 @@ fn bad_scenes_name_the_field() {
     assert_eq!(field(t), "intruder.law.alpha");
     let mut t = s.clone();
     t.intruder.law = Some(s.bed.law);
-    t.intruder.diameter = 1.4; // as large as the big grains: indistinguishable
-    assert_eq!(field(t), "intruder.diameter");
+    t.intruder.diameter = 1.4; // as large as the big grains: still the intruder
+    t.validate().unwrap();
+    // One law type per scene: the damping and tangential forms must match.
+    let mut t = s.clone();
+    t.intruder.law = Some(contact_laws::LawSpec::with_restitution(785.0, 1.0, 0.5));
+    assert_eq!(field(t), "intruder.law.damping");
+    let mut t = s.clone();
+    t.intruder.law = Some(contact_laws::LawSpec {
+        restitution: Some(0.5),
+        ..s.bed.law
+    });
+    assert_eq!(field(t), "intruder.law.restitution");
+    // Mindlin friction is a 3D law.
+    let mut t = s.clone();
+    t.bed.law = contact_laws::LawSpec {
+        alpha: 1.5,
+        ..contact_laws::LawSpec::hertz_mindlin(785.0, 0.5, 0.5, 0.3)
+    };
+    assert_eq!(field(t), "bed.law.tangential");
 }

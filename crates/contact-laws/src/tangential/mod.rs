@@ -1,0 +1,204 @@
+//! Tangential (friction) laws.
+//!
+//! Both spring laws keep an elastic tangential displacement `ξ` while the
+//! contact lasts, `ξ ← R(ξ) + v_t dt`, where `R` rotates the old `ξ` into
+//! the current tangent plane keeping its length (the contact frame turns with
+//! the pair). The force is
+//! $$\mathbf f_t = -k_t\,\boldsymbol\xi - \eta_t\,\mathbf v_t,
+//! \qquad |\mathbf f_t| \le \mu \max(f_n, 0),$$
+//! and when the Coulomb cap bites both `f_t` and `ξ` are scaled by
+//! `μ f_n/|f_t|` (so capping never stores energy in the spring). They differ
+//! in `k_t` and `η_t`:
+//!
+//! | law | `k_t` | `η_t` | LAMMPS |
+//! |---|---|---|---|
+//! | [`CundallStrack`] | `κ k_n`, `k_n = f_el/δ` the secant normal stiffness | `γ_t m_eff` × the damping form's [`crate::NormalDamping::tangential_scale`] | `gran/hooke/history`, `gran/hertz/history` |
+//! | [`Mindlin`] | `8 G* a`, `a = sqrt(δ R_eff)` | `x_γt η_n` (a multiple of the normal dashpot) | `pair granular … tangential mindlin` |
+//!
+//! [`CundallStrack`]'s `k_t` is constant for Hookean contacts and
+//! `∝ sqrt(d_ij δ)` for Hertz (LAMMPS's `kt·sqrt(δR)` convention), with
+//! `κ = k_t/k_n` (default 2/7).
+//!
+//! On sliding the spring is rescaled so that `k_t ξ` alone meets the cap;
+//! LAMMPS rescales so that `k_t ξ + η_t v_t` does. The two agree whenever
+//! the tangential dashpot is off or the contact sticks.
+//!
+//! [`Frictionless`] keeps no history and returns zero, and it tells the engine
+//! (through [`crate::ContactLaw::TANGENTIAL`]) that no spin is needed at all.
+
+mod mindlin;
+
+pub use mindlin::Mindlin;
+
+use crate::error::{ParameterError, non_negative};
+use crate::space::Space;
+
+/// What a tangential law sees of a contact.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct TangentialInput<S: Space> {
+    /// Unit normal from `j` to `i`.
+    pub normal: S::Vector,
+    /// Relative velocity of the material at the contact point.
+    pub relative_velocity: S::Vector,
+    /// The total normal force `f_n` (elastic + dashpot): the Coulomb cap is
+    /// `μ max(f_n, 0)`.
+    pub normal_force: f64,
+    /// Secant normal stiffness `k_n = f_el/δ`.
+    pub normal_stiffness: f64,
+    /// The normal dashpot coefficient `η_n`.
+    pub normal_damping: f64,
+    /// The damping form's scale for a per-mass tangential dashpot
+    /// ([`crate::NormalDamping::tangential_scale`]).
+    pub damping_scale: f64,
+    /// Overlap `δ`.
+    pub overlap: f64,
+    /// Pair diameter `d_ij` (`R_eff = d_ij/4`).
+    pub pair_diameter: f64,
+    /// Effective mass.
+    pub effective_mass: f64,
+    /// Time step.
+    pub dt: f64,
+}
+
+/// A tangential force law.
+pub trait TangentialLaw<S: Space>: Copy + core::fmt::Debug + Send + Sync + 'static {
+    /// Per-contact state (`()` for none).
+    type History: Copy + core::fmt::Debug + Default + PartialEq + Send + Sync + 'static;
+    /// Whether the law can produce a non-zero force.
+    const ACTIVE: bool;
+    /// Tangential force on `i`, updating the history.
+    fn force(&self, contact: &TangentialInput<S>, history: &mut Self::History) -> S::Vector;
+    /// Elastic energy in the tangential spring at overlap `overlap` (pair
+    /// diameter `pair_diameter`, secant normal stiffness `normal_stiffness`).
+    fn energy(
+        &self,
+        overlap: f64,
+        pair_diameter: f64,
+        normal_stiffness: f64,
+        history: &Self::History,
+    ) -> f64;
+}
+
+/// No friction: zero tangential force, no history, no spin.
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct Frictionless;
+
+impl<S: Space> TangentialLaw<S> for Frictionless {
+    type History = ();
+    const ACTIVE: bool = false;
+    #[inline(always)]
+    fn force(&self, _: &TangentialInput<S>, _: &mut ()) -> S::Vector {
+        S::zero()
+    }
+    fn energy(&self, _: f64, _: f64, _: f64, _: &()) -> f64 {
+        0.0
+    }
+}
+
+/// The tangential spring of a contact: the elastic tangential
+/// displacement `ξ`.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct TangentialSpring<S: Space> {
+    /// `ξ`, kept in the current tangent plane.
+    pub displacement: S::Vector,
+}
+
+impl<S: Space> Default for TangentialSpring<S> {
+    fn default() -> Self {
+        Self {
+            displacement: S::zero(),
+        }
+    }
+}
+
+/// Rotates `xi` into the plane normal to `n`, keeping its length.
+#[inline(always)]
+pub(crate) fn rotate_into_plane<S: Space>(xi: S::Vector, n: &S::Vector) -> S::Vector {
+    let old_sq = S::norm_squared(&xi);
+    let mut xi_t = xi - *n * S::dot(&xi, n);
+    let new_sq = S::norm_squared(&xi_t);
+    if new_sq > 0.0 && new_sq != old_sq {
+        xi_t *= (old_sq / new_sq).sqrt();
+    }
+    xi_t
+}
+
+/// The capped spring–dashpot shared by the spring laws: rotates the
+/// history, adds `v_t dt`, returns `−k_t ξ − η_t v_t` capped at `cap`
+/// (rescaling `ξ` with it).
+#[inline(always)]
+pub(crate) fn capped_spring<S: Space>(
+    c: &TangentialInput<S>,
+    stiffness: f64,
+    damping: f64,
+    cap: f64,
+    history: &mut TangentialSpring<S>,
+) -> S::Vector {
+    let (n, v) = (&c.normal, &c.relative_velocity);
+    let vt = *v - *n * S::dot(v, n);
+    let mut xi_t = rotate_into_plane::<S>(history.displacement, n);
+    xi_t += vt * c.dt;
+    let mut ft = -(xi_t * stiffness) - vt * damping;
+    let ft_sq = S::norm_squared(&ft);
+    if ft_sq > cap * cap {
+        // Sliding: scale force and spring together (branch taken rarely
+        // enough in dense packs; the scale is exact 0 when cap = 0).
+        let scale = cap / ft_sq.sqrt();
+        ft *= scale;
+        xi_t *= scale;
+    }
+    history.displacement = xi_t;
+    ft
+}
+
+/// Cundall–Strack friction: tangential spring + dashpot, Coulomb-capped,
+/// `k_t = κ k_n` (see the module docs).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct CundallStrack {
+    /// Friction coefficient `μ ≥ 0`.
+    pub mu: f64,
+    /// `κ = k_t/k_n ≥ 0` (LAMMPS's Hookean-history default is 2/7).
+    pub stiffness_ratio: f64,
+    /// Tangential damping rate `γ_t ≥ 0` (per unit effective mass).
+    pub gamma_t: f64,
+}
+
+impl CundallStrack {
+    /// `k_t/k_n = 2/7`, no tangential damping.
+    pub const DEFAULT_STIFFNESS_RATIO: f64 = 2.0 / 7.0;
+
+    /// Friction with coefficient `mu` (≥ 0), `k_t/k_n = 2/7` and `γ_t = 0`.
+    pub fn new(mu: f64) -> Result<Self, ParameterError> {
+        Self::with_parameters(mu, Self::DEFAULT_STIFFNESS_RATIO, 0.0)
+    }
+
+    /// Friction with every parameter given; all must be finite and ≥ 0.
+    pub fn with_parameters(
+        mu: f64,
+        stiffness_ratio: f64,
+        gamma_t: f64,
+    ) -> Result<Self, ParameterError> {
+        Ok(Self {
+            mu: non_negative("mu", mu)?,
+            stiffness_ratio: non_negative("stiffness_ratio", stiffness_ratio)?,
+            gamma_t: non_negative("gamma_t", gamma_t)?,
+        })
+    }
+}
+
+impl<S: Space> TangentialLaw<S> for CundallStrack {
+    type History = TangentialSpring<S>;
+    const ACTIVE: bool = true;
+
+    #[inline(always)]
+    fn force(&self, c: &TangentialInput<S>, history: &mut TangentialSpring<S>) -> S::Vector {
+        let kt = self.stiffness_ratio * c.normal_stiffness;
+        let eta = self.gamma_t * c.effective_mass * c.damping_scale;
+        let cap = self.mu * c.normal_force.max(0.0);
+        capped_spring(c, kt, eta, cap, history)
+    }
+
+    fn energy(&self, _: f64, _: f64, normal_stiffness: f64, history: &TangentialSpring<S>) -> f64 {
+        0.5 * self.stiffness_ratio * normal_stiffness * S::norm_squared(&history.displacement)
+    }
+}
