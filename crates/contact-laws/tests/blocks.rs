@@ -227,12 +227,15 @@ fn mindlin_stiffness_has_the_classical_ratio() {
         let hertz = Hertzian::new(1.0e4).unwrap();
         for (delta, d) in [(1e-4, 1.0), (0.03, 1.0), (0.01, 2.5)] {
             let h = 1e-6 * delta;
-            let tangent = (hertz.force::<Dim3>(delta + h, d) - hertz.force::<Dim3>(delta - h, d))
-                / (2.0 * h);
+            let tangent =
+                (hertz.force::<Dim3>(delta + h, d) - hertz.force::<Dim3>(delta - h, d)) / (2.0 * h);
             let ratio = t.stiffness(delta, d) / tangent;
             let classical = 2.0 * (1.0 - nu) / (2.0 - nu);
             // Central difference: relative truncation error ~ (h/δ)² ≈ 1e-12.
-            assert!((ratio - classical).abs() < 1e-8, "ν = {nu}: {ratio} vs {classical}");
+            assert!(
+                (ratio - classical).abs() < 1e-8,
+                "ν = {nu}: {ratio} vs {classical}"
+            );
         }
     }
     assert_eq!(
@@ -283,7 +286,10 @@ fn restitution_dashpot_gives_one_restitution_at_every_speed() {
             for v in [1e-4, 1e-2, 1.0, 1e2] {
                 for (pd, m) in [(1.0, 0.26), (2.0, 4.0)] {
                     let got = collision_restitution::<Dim3, _>(&law, &d, pd, m, v);
-                    assert!((got - e).abs() < 1e-5, "α = {alpha}, e = {e}, v = {v}: {got}");
+                    assert!(
+                        (got - e).abs() < 1e-5,
+                        "α = {alpha}, e = {e}, v = {v}: {got}"
+                    );
                 }
             }
         }
@@ -299,9 +305,14 @@ fn restitution_dashpot_closed_form_for_hookean_is_the_viscous_one() {
         let g = Viscous::from_restitution_linear(e, k, m).unwrap().gamma_n;
         assert!((beta * (m * k).sqrt() - g * m).abs() < 1e-12 * g * m);
     }
-    assert_eq!(RestitutionDashpot::from_restitution(1.5, 1.0).unwrap().beta, 0.0);
     assert_eq!(
-        RestitutionDashpot::from_restitution(1.5, 0.0).unwrap_err().field,
+        RestitutionDashpot::from_restitution(1.5, 1.0).unwrap().beta,
+        0.0
+    );
+    assert_eq!(
+        RestitutionDashpot::from_restitution(1.5, 0.0)
+            .unwrap_err()
+            .field,
         "restitution"
     );
 }
@@ -315,7 +326,10 @@ fn lammps_tsuji_polynomial_is_low_by_root_two() {
         let exact = RestitutionDashpot::from_restitution(1.5, e).unwrap().beta;
         let poly = RestitutionDashpot::lammps_tsuji(e).unwrap();
         let ratio = exact / poly.beta;
-        assert!((ratio / 2f64.sqrt() - 1.0).abs() < 0.03, "e = {e}: ratio {ratio}");
+        assert!(
+            (ratio / 2f64.sqrt() - 1.0).abs() < 0.03,
+            "e = {e}: ratio {ratio}"
+        );
         assert!(poly.restitution(1.5) > e);
     }
 }
