@@ -5,7 +5,10 @@ mod common;
 use std::f64::consts::PI;
 use std::ops::ControlFlow;
 
-use contact_laws::{Contact, Frictionless, Hertzian, Hookean, Undamped, Viscous, pair_diameter};
+use contact_laws::{
+    Contact, Frictionless, HertzViscous, Hertzian, Hookean, NormalDamping, NormalLaw, PowerLaw,
+    RestitutionDashpot, Undamped, Viscous, binary_collision, pair_diameter,
+};
 use dem_core::{Config, ContactLaw, Dim2, Dim3, Domain, Parallelism, Particles, Simulation, Space};
 
 struct Collision {
@@ -23,9 +26,11 @@ fn collide<S: Space, L: ContactLaw<S>>(law: L, r: f64, m: f64, v0: f64, dt: f64)
     let e0 = S::from_fn(|k| if k == 0 { 1.0 } else { 0.0 });
     p.push(S::zero(), e0 * (0.5 * v0), r, m).unwrap();
     p.push(e0 * (2.0 * r), e0 * (-0.5 * v0), r, m).unwrap();
-    let cfg = Config::<S>::new(dt)
+    let mut cfg = Config::<S>::new(dt)
         .with_skin(0.2 * r)
         .with_parallelism(Parallelism::Sequential);
+    // Collisions at v ≈ v_b overlap by more than half a diameter.
+    cfg.max_overlap_ratio = 2.0;
     let mut sim = Simulation::new(p, law, Domain::open(), cfg).unwrap();
     let overlap = |s: &Simulation<S, L>| {
         let x = s.particles().positions();
@@ -176,4 +181,104 @@ fn hertzian_contact_time_is_2_943_delta_max_over_v() {
         assert!((c.max_overlap / delta_max - 1.0).abs() < 5e-3);
         assert!((c.restitution - 1.0).abs() < 5e-3);
     }
+}
+
+/// The engine's restitution of two unit spheres (E* = 1e4, ρ = 1) at
+/// relative speed `ratio · v_b`, at dt = 1/50 of the ODE's contact time,
+/// with the ODE's restitution and the error bound of the engine's.
+///
+/// Bound: as for the Hookean dashpot above, the step that straddles the
+/// exit applies the dashpot for the wrong fraction of a step, an error in
+/// `e` of at most `(η/m_eff) dt` relative; we take `η` at the largest
+/// overlap (the dashpot's largest rate) and add 1e-3 for the O(dt²) part.
+/// Measured, the error is first order in dt (it halves with dt).
+fn engine_restitution<N: NormalLaw, D: NormalDamping>(
+    law: N,
+    damping: D,
+    ratio: f64,
+) -> (f64, f64, f64) {
+    let (r, m) = (0.5, Dim3::ball_measure(1.0));
+    let m_eff = 0.5 * m;
+    let v = ratio * 1.0e4f64.sqrt();
+    let ode = binary_collision::<Dim3, _>(&law, &damping, 1.0, m_eff, v);
+    let dt = ode.duration / 50.0;
+    let at_max = contact_laws::DampingInput {
+        overlap: ode.max_overlap,
+        pair_diameter: 1.0,
+        effective_mass: m_eff,
+        stiffness: law.secant_stiffness::<Dim3>(ode.max_overlap, 1.0),
+    };
+    let bound = damping.coefficient(&at_max) / m_eff * dt + 1e-3;
+    let got = collide::<Dim3, _>(Contact::new(law, damping, Frictionless), r, m, v, dt).restitution;
+    (got, ode.restitution, bound)
+}
+
+#[test]
+fn restitution_dashpot_holds_e_at_every_speed_in_the_engine() {
+    // The Tsuji-form dashpot's restitution is independent of the impact
+    // speed (the scaling argument in its docs). In the engine, from
+    // v/v_b = 1e-3 to 1, for Hertz and for α = 1.25 and 2: the spread over
+    // speeds is below 1 % (the requirement; measured ~1e-12: the
+    // integrator at a fixed fraction of t_c is scale-invariant too), and
+    // the offset from the calibrated e within the one-step bound.
+    let ratios = [1e-3, 1e-2, 0.1, 1.0];
+    for alpha in [1.5, 1.25, 2.0] {
+        let e = 0.5;
+        let d = RestitutionDashpot::from_restitution(alpha, e).unwrap();
+        let runs: Vec<(f64, f64, f64)> = ratios
+            .iter()
+            .map(|&q| {
+                if alpha == 1.5 {
+                    engine_restitution(Hertzian::new(1.0e4).unwrap(), d, q)
+                } else {
+                    engine_restitution(PowerLaw::new(1.0e4, alpha).unwrap(), d, q)
+                }
+            })
+            .collect();
+        let got: Vec<f64> = runs.iter().map(|r| r.0).collect();
+        eprintln!("α = {alpha}: e at v/v_b = {ratios:?}: {got:?}");
+        let (lo, hi) = got
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(a, b), &g| (a.min(g), b.max(g)));
+        assert!(
+            hi / lo - 1.0 < 1e-2,
+            "α = {alpha}: e spreads over {lo} … {hi}"
+        );
+        for (q, &(g, ode, bound)) in ratios.iter().zip(&runs) {
+            assert!((ode - e).abs() < 1e-5, "ODE at {q}: {ode}");
+            assert!(
+                (g / e - 1.0).abs() < bound,
+                "α = {alpha}, v/v_b = {q}: e = {g}, bound {bound}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_other_dashpots_drift_with_speed_in_the_engine() {
+    // Calibrated at v = 0.1 v_b to e = 0.5: under Hertz the constant-rate
+    // dashpot's e rises with speed, the LAMMPS-Hertz one's falls; the
+    // engine follows the ODE at each speed within the one-step bound.
+    let law = Hertzian::new(1.0e4).unwrap();
+    let m_eff = 0.5 * Dim3::ball_measure(1.0);
+    let v_ref = 0.1 * 1.0e4f64.sqrt();
+    let viscous = Viscous::from_restitution::<Dim3, _>(&law, 0.5, 1.0, m_eff, v_ref).unwrap();
+    let lammps = HertzViscous::from_restitution::<Dim3, _>(&law, 0.5, 1.0, m_eff, v_ref).unwrap();
+    let mut rows = Vec::new();
+    for q in [1e-3, 0.1, 1.0] {
+        let (ev, ode_v, bound_v) = engine_restitution(law, viscous, q);
+        let (el, ode_l, bound_l) = engine_restitution(law, lammps, q);
+        assert!(
+            (ev / ode_v - 1.0).abs() < bound_v,
+            "viscous at {q}: {ev} vs {ode_v}"
+        );
+        assert!(
+            (el / ode_l - 1.0).abs() < bound_l,
+            "hertz-viscous at {q}: {el} vs {ode_l}"
+        );
+        rows.push((q, ode_v, ode_l));
+    }
+    eprintln!("(v/v_b, e viscous, e hertz-viscous) from the ODE: {rows:?}");
+    assert!(rows[0].1 < rows[1].1 && rows[1].1 < rows[2].1);
+    assert!(rows[0].2 > rows[1].2 && rows[1].2 > rows[2].2);
 }
