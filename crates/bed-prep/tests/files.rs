@@ -145,6 +145,27 @@ fn every_spec_field_enters_the_cache_key() {
             law: contact_laws::LawSpec { mu: 0.1, ..s.law },
             ..s.clone()
         },
+        // The law's choices, each apart.
+        BedSpec {
+            law: contact_laws::LawSpec::with_restitution(s.law.modulus, 1.0, 0.5),
+            ..s.clone()
+        },
+        BedSpec {
+            law: contact_laws::LawSpec {
+                mu: 0.1,
+                tangential: contact_laws::TangentialForm::Mindlin,
+                poisson: Some(0.3),
+                ..s.law
+            },
+            ..s.clone()
+        },
+        BedSpec {
+            law: contact_laws::LawSpec {
+                rolling: Some(contact_laws::RollingResistance::new(1.0, 0.0, 0.1).unwrap()),
+                ..s.law
+            },
+            ..s.clone()
+        },
         BedSpec {
             protocol: bed_prep::Protocol {
                 dt_fraction: 0.01,

@@ -17,6 +17,25 @@ fn scene_text() -> String {
     toml::to_string(&crate::default_scene()).expect("the default scene encodes")
 }
 
+/// A 3D scene with every law block set: Hertz, restitution dashpot, Mindlin
+/// friction with a tangential dashpot, rolling resistance, and an intruder
+/// law, so that mutations reach each law field.
+fn law_scene_text() -> String {
+    let mut spec = crate::default_scene();
+    spec.bed.dimension = 3;
+    spec.bed.depth = spec.bed.width;
+    spec.bed.law = contact_laws::LawSpec {
+        tangential_damping: Some(0.5),
+        rolling: Some(contact_laws::RollingResistance::new(100.0, 0.1, 0.05).unwrap()),
+        ..contact_laws::LawSpec::hertz_mindlin(1.0e4, 0.5, 0.5, 0.3)
+    };
+    spec.intruder.law = Some(contact_laws::LawSpec {
+        mu: 0.3,
+        ..spec.bed.law
+    });
+    toml::to_string(&spec).expect("the scene encodes")
+}
+
 fn sweep_text() -> String {
     let mut s = String::from(
         "mu = [0.0, 0.5]\n\n[speed_ratio]\nfrom = 1e-3\nto = 1.0\ncount = 2\n\n[vary]\n\"bed.law.gamma_n\" = [0.5, 1.0]\n\"intruder.diameter\" = [5.0, 7.0]\n\n",
@@ -113,6 +132,14 @@ proptest! {
     }
 
     #[test]
+    fn law_fields_survive_mutations(
+        edits in prop::collection::vec((0.0..1.0f64, 0..5u8, any::<u8>()), 0..6),
+        tokens in prop::collection::vec((0.0..1.0f64, 0..14usize), 0..6),
+    ) {
+        check_scene(&mutate(&law_scene_text(), &edits, &tokens));
+    }
+
+    #[test]
     fn sweep_parser_survives_arbitrary_text(text in ".{0,400}") {
         check_sweep(&text);
     }
@@ -129,6 +156,9 @@ proptest! {
 #[test]
 fn the_unmutated_files_parse() {
     check_scene(&scene_text());
+    let law: ImpactSpec =
+        crate::scene_file::parse(&law_scene_text(), Path::new("laws.toml")).unwrap();
+    law.validate().unwrap();
     let scenes = crate::sweep::parse_sweep(&sweep_text()).unwrap();
     // 2 speeds × 2 μ × 2 γ_n × 2 D.
     assert_eq!(scenes.len(), 16);

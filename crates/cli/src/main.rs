@@ -92,6 +92,41 @@ pub fn default_scene() -> ImpactSpec {
     ImpactSpec::paper_fig3a(10_000, 0.1)
 }
 
+/// Comments after the law's choice fields of a printed scene, naming the
+/// alternatives and the fields each takes (TOML comments: the file still
+/// reads back to the same scene).
+fn annotate_law_choices(toml: &str) -> String {
+    const NOTES: [(&str, &str); 3] = [
+        (
+            "damping = ",
+            "# damping: \"viscous\" (gamma_n, rate) | \"hertz-viscous\" (gamma_n; alpha = 1.5, LAMMPS \
+             gran/hertz/history) | \"restitution\" (restitution = e, the same e at every speed)",
+        ),
+        (
+            "tangential = ",
+            "# tangential (used when mu > 0 or with rolling): \"linear\" (stiffness_ratio, gamma_t) | \
+             \"mindlin\" (poisson, tangential_damping; 3D, alpha = 1.5)",
+        ),
+        (
+            "gamma_t = ",
+            "# rolling resistance, off unless given: [bed.law.rolling] with stiffness, damping, mu \
+             (LAMMPS rolling sds)",
+        ),
+    ];
+    let mut out = String::with_capacity(toml.len() + 512);
+    for line in toml.lines() {
+        out.push_str(line);
+        out.push('\n');
+        for (key, note) in NOTES {
+            if line.starts_with(key) {
+                out.push_str(note);
+                out.push('\n');
+            }
+        }
+    }
+    out
+}
+
 fn read_scene(path: Option<&Path>) -> Result<ImpactSpec, String> {
     let Some(path) = path else {
         return Ok(default_scene());
@@ -174,10 +209,8 @@ fn run(cli: Cli) -> Result<(), String> {
             if !print_default {
                 return Err("nothing to do: use `granimpact scene --print-default`".into());
             }
-            print!(
-                "{}",
-                toml::to_string(&default_scene()).map_err(|e| e.to_string())?
-            );
+            let text = toml::to_string(&default_scene()).map_err(|e| e.to_string())?;
+            print!("{}", annotate_law_choices(&text));
             Ok(())
         }
         Command::Bed { scene, lammps } => {

@@ -85,6 +85,8 @@ pub fn locate(text: &str, field: &str) -> Option<usize> {
 pub fn at_field(text: &str, path: &Path, field: &str, message: &str) -> String {
     match locate(text, field) {
         Some(line) => format!("{}:{line}: {message}", path.display()),
+        // A required field left out: the message already says so.
+        None if message.contains("= (missing)") => format!("{}: {message}", path.display()),
         None => format!(
             "{}: {message} (not set in the file: the default)",
             path.display()

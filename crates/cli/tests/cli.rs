@@ -461,3 +461,120 @@ fn a_killed_sweep_resumes_to_the_same_table() {
     );
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn a_scene_file_chooses_each_law() {
+    // A small 3D bed under the law LAMMPS/LIGGGHTS/EDEM users run —
+    // Hertz, restitution dashpot, Mindlin friction — with rolling
+    // resistance, chosen in the scene file alone; and a 2D scene with the
+    // LAMMPS-Hertz dashpot refused for α = 1 with the field named.
+    let dir = tmp("laws");
+    let printed = String::from_utf8(
+        bin()
+            .args(["scene", "--print-default"])
+            .output()
+            .unwrap()
+            .stdout,
+    )
+    .unwrap();
+    // The printed scene names the choices and their alternatives.
+    for s in [
+        "damping = \"viscous\"",
+        "\"hertz-viscous\"",
+        "\"restitution\"",
+        "tangential = \"linear\"",
+        "\"mindlin\"",
+        "[bed.law.rolling]",
+    ] {
+        assert!(printed.contains(s), "print-default lacks {s}");
+    }
+    let mut scene: toml::Table = toml::from_str(&printed).unwrap();
+    let bed = scene["bed"].as_table_mut().unwrap();
+    for (k, v) in [
+        ("dimension", toml::Value::from(3)),
+        ("grains", 500.into()),
+        ("width", 8.0.into()),
+        ("depth", 8.0.into()),
+        ("gravity", 1.0.into()),
+    ] {
+        bed.insert(k.into(), v);
+    }
+    let law: toml::Table = toml::from_str(
+        "modulus = 1.0e4\nalpha = 1.5\ndamping = \"restitution\"\nrestitution = 0.5\nmu = 0.5\n\
+         tangential = \"mindlin\"\npoisson = 0.3\ntangential_damping = 0.5\n\
+         [rolling]\nstiffness = 100.0\ndamping = 0.1\nmu = 0.05\n",
+    )
+    .unwrap();
+    bed.insert("law".into(), law.into());
+    let intruder = scene["intruder"].as_table_mut().unwrap();
+    intruder.insert("diameter".into(), 3.0.into());
+    intruder.insert("speed".into(), 10.0.into());
+    let path = dir.join("hertz_mindlin.toml");
+    std::fs::write(&path, toml::to_string(&scene).unwrap()).unwrap();
+    let out = bin()
+        .args([
+            "impact",
+            "--scene",
+            path.to_str().unwrap(),
+            "--out",
+            dir.join("out").to_str().unwrap(),
+        ])
+        .env("GRANIMPACT_CACHE", dir.join("cache"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out));
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("out/summary.json")).unwrap()).unwrap();
+    let law = &summary["scene"]["bed"]["law"];
+    assert_eq!(law["damping"], "restitution");
+    assert_eq!(law["tangential"], "mindlin");
+    assert_eq!(law["rolling"]["mu"], 0.05);
+    assert!(summary["f_max_raw"].as_f64().unwrap() > 0.0);
+
+    let bad = |edits: &[(&str, &str)]| {
+        let p = dir.join("bad.toml");
+        let mut t = printed.clone();
+        for (from, to) in edits {
+            assert!(t.contains(from), "{from}");
+            t = t.replacen(from, to, 1);
+        }
+        std::fs::write(&p, t).unwrap();
+        let out = bin()
+            .args(["impact", "--scene", p.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(!out.status.success());
+        let t = text(&out);
+        assert_eq!(t.trim().lines().count(), 1, "{t}");
+        t
+    };
+    let t = bad(&[("damping = \"viscous\"", "damping = \"hertz-viscous\"")]);
+    assert!(t.contains("`bed.law.alpha`") && t.contains("1.5"), "{t}");
+    let t = bad(&[("damping = \"viscous\"", "damping = \"restitution\"")]);
+    assert!(
+        t.contains("`bed.law.restitution`") && t.contains("(missing)"),
+        "{t}"
+    );
+    let t = bad(&[("damping = \"viscous\"", "damping = \"tsuji\"")]);
+    assert!(
+        t.contains("unknown variant `tsuji`") && t.contains("`restitution`"),
+        "{t}"
+    );
+    // A field of another choice is refused, not ignored.
+    let t = bad(&[("mu = 0.0", "mu = 0.5\npoisson = 0.3")]);
+    assert!(t.contains("`bed.law.poisson`"), "{t}");
+    // Mindlin friction needs a sphere contact: refused in a 2D scene.
+    let t = bad(&[
+        ("alpha = 1.0", "alpha = 1.5"),
+        ("mu = 0.0", "mu = 0.5"),
+        (
+            "tangential = \"linear\"",
+            "tangential = \"mindlin\"\npoisson = 0.3",
+        ),
+    ]);
+    assert!(
+        t.contains("`bed.law.tangential`") && t.contains("dimension 3"),
+        "{t}"
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
