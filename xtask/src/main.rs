@@ -20,9 +20,11 @@
 //! a few hundred or thousand grains and steps (what CI runs).
 //!
 //! `--vs-lammps` (needs `lmp` on the PATH) runs scene (c) in LAMMPS too; see
-//! [`lammps`].
+//! [`lammps`]. `--laws [--repeats R]` runs scene (c) under each contact law
+//! instead (see [`laws`]).
 
 mod lammps;
+mod laws;
 mod scenes;
 
 use std::path::Path;
@@ -100,7 +102,7 @@ fn main() -> ExitCode {
         Some("bench") => bench(&args[1..]),
         Some("bench-one") => bench_one(&args[1..]),
         _ => Err(
-            "usage: cargo xtask bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write]".into(),
+            "usage: cargo xtask bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write] [--laws [--repeats R]]".into(),
         ),
     };
     match result {
@@ -121,6 +123,9 @@ struct Options {
     scaling: bool,
     write: bool,
     scenes: Vec<Scene>,
+    /// `--laws`: scene (c) under each contact law instead of the scenes.
+    laws: bool,
+    repeats: usize,
 }
 
 fn parse(args: &[String]) -> Result<Options, String> {
@@ -132,6 +137,8 @@ fn parse(args: &[String]) -> Result<Options, String> {
         scaling: true,
         write: true,
         scenes: Scene::ALL.to_vec(),
+        laws: false,
+        repeats: 3,
     };
     let mut it = args.iter();
     while let Some(a) = it.next() {
@@ -140,6 +147,18 @@ fn parse(args: &[String]) -> Result<Options, String> {
             "--vs-lammps" => o.vs_lammps = true,
             "--no-write" => o.write = false,
             "--no-scaling" => o.scaling = false,
+            "--laws" => o.laws = true,
+            "--repeats" => {
+                let v = it.next().ok_or("`--repeats` needs a number")?;
+                o.repeats = match v.parse::<usize>() {
+                    Ok(n) if n >= 1 => n,
+                    _ => {
+                        return Err(format!(
+                            "invalid `--repeats` = {v:?}: must be an integer >= 1"
+                        ));
+                    }
+                };
+            }
             "--grains-3d" => {
                 let v = it.next().ok_or("`--grains-3d` needs a number")?;
                 match v.parse::<usize>() {
@@ -204,6 +223,9 @@ fn measure_named(scene: &str, threads: usize, quick: bool) -> Result<Measurement
 
 fn bench(args: &[String]) -> Result<(), String> {
     let o = parse(args)?;
+    if o.laws {
+        return bench_laws(&o);
+    }
     let mut rows = Vec::new();
     for &scene in &o.scenes {
         for &t in &o.threads {
@@ -265,6 +287,39 @@ fn bench(args: &[String]) -> Result<(), String> {
     Ok(())
 }
 
+/// `--laws`: scene (c) under each law, alternating, `--repeats` rounds,
+/// at the first thread count given.
+fn bench_laws(o: &Options) -> Result<(), String> {
+    let threads = o.threads[0];
+    let mut rounds = Vec::new();
+    for round in 0..o.repeats {
+        let mut row = Vec::new();
+        for name in laws::LAWS {
+            eprintln!(
+                "bench: scene (c) under `{name}`, round {}/{}…",
+                round + 1,
+                o.repeats
+            );
+            let m = measure_named(&format!("law:{name}"), threads, o.quick)?;
+            eprintln!("  {:.1} ns/particle-step", m.ns_per_particle_step(m.wall));
+            row.push(m);
+        }
+        rounds.push(row);
+    }
+    let mut report = table(&[], o);
+    report.push_str(&laws::report(&rounds, threads));
+    println!("{report}");
+    if o.write && !o.quick {
+        let mut key = String::from("c by contact law");
+        if let Some(n) = scenes::GRAINS_3D.get() {
+            key.push_str(&format!(", 3D scenes at {n} grains"));
+        }
+        write_section(Path::new("BENCHMARKS.md"), &key, &report)?;
+        eprintln!("bench: BENCHMARKS.md updated");
+    }
+    Ok(())
+}
+
 fn machine() -> String {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
@@ -304,7 +359,9 @@ fn table(rows: &[Measurement], o: &Options) -> String {
         s,
         "- Each scene ran in a fresh process. ns/particle-step = wall time of the run / (bodies × steps); the split is the engine's own phase timers (`dem_core::PhaseTimes`: neighbour-list rebuilds, the force pass, the closing kick, the drift), \"other\" is the rest of the run (setup, recording the intruder, stop rule). Peak memory is the process's peak resident set (`VmHWM`, including the loaded bed and its copy) per body.\n"
     );
-    s.push_str(&table_rows(rows));
+    if !rows.is_empty() {
+        s.push_str(&table_rows(rows));
+    }
     s
 }
 
@@ -398,9 +455,12 @@ fn bench_one(args: &[String]) -> Result<(), String> {
             .ok_or("bad --grains-3d")?;
         let _ = scenes::GRAINS_3D.set(n);
     }
-    let mut m = match name.strip_prefix("lattice:") {
-        Some(n) => scenes::run_lattice(n.parse().map_err(|_| "bad lattice size")?, threads)?,
-        None => Scene::parse(name)?.run(threads, quick)?,
+    let mut m = if let Some(n) = name.strip_prefix("lattice:") {
+        scenes::run_lattice(n.parse().map_err(|_| "bad lattice size")?, threads)?
+    } else if let Some(law) = name.strip_prefix("law:") {
+        laws::run(law, threads, quick)?
+    } else {
+        Scene::parse(name)?.run(threads, quick)?
     };
     m.peak_rss = peak_rss();
     println!("{}", serde_json::to_string(&m).map_err(|e| e.to_string())?);

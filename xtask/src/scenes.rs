@@ -187,7 +187,7 @@ fn impact<S: Space>(
     time_impact(scene, spec, &bed, par, quick)
 }
 
-fn time_impact<S: Space>(
+pub fn time_impact<S: Space>(
     scene: Scene,
     spec: &ImpactSpec,
     bed: &bed_prep::Bed<S>,
