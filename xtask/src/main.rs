@@ -1,5 +1,8 @@
 //! Project tasks.
 //!
+//! `cargo xtask lammps-laws` runs each row of the LAMMPS table of
+//! `contact_laws::lammps` in LAMMPS itself (needs `lmp`; see [`lammps_laws`]).
+//!
 //! `cargo xtask bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write]`
 //! runs the standard benchmark scenes, each in a fresh process (so peak
 //! memory is per scene), at each thread count, and prints ns per
@@ -24,6 +27,7 @@
 //! instead (see [`laws`]).
 
 mod lammps;
+mod lammps_laws;
 mod laws;
 mod scenes;
 
@@ -101,6 +105,7 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("bench") => bench(&args[1..]),
         Some("bench-one") => bench_one(&args[1..]),
+        Some("lammps-laws") => lammps_laws::check().map(|r| println!("{r}")),
         _ => Err(
             "usage: cargo xtask bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write] [--laws [--repeats R]]".into(),
         ),

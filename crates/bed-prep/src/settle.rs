@@ -314,7 +314,11 @@ impl<F: FnMut(&Progress)> Runner<'_, F> {
 /// The settling entry points instantiated here, once, for both spaces (see
 /// `intruder::run::instances`: shared generics let test binaries and tools
 /// reuse them instead of compiling the engine again per law).
+///
+/// Only in builds with debug assertions (dev and test profiles): release
+/// builds share no generics, so each binary compiles its own copy anyway.
 #[doc(hidden)]
+#[cfg(debug_assertions)]
 pub mod instances {
     use super::*;
     use dem_core::{Dim2, Dim3};

@@ -434,7 +434,11 @@ mod tests {
 /// workspace's dev and test profiles) every test binary and tool reuses
 /// this code instead of compiling the engine again for each of the laws a
 /// [`contact_laws::LawSpec`] can select.
+///
+/// Only in builds with debug assertions (dev and test profiles): release
+/// builds share no generics, so each binary compiles its own copy anyway.
 #[doc(hidden)]
+#[cfg(debug_assertions)]
 pub mod instances {
     use super::*;
     use dem_core::{Dim2, Dim3};
