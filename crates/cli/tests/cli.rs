@@ -384,6 +384,16 @@ fn impact_writes_vtk_snapshots_when_asked() {
     for k in 0..2 {
         let vtk = std::fs::read_to_string(dir.join(format!("out/snapshot_{k:03}.vtk"))).unwrap();
         assert!(vtk.contains("POINTS 301 double") && vtk.contains("TENSORS stress double"));
+        // The kinds: 300 grains (0) and one intruder (1).
+        let kinds: Vec<&str> = vtk
+            .split("SCALARS kind int 1\nLOOKUP_TABLE default\n")
+            .nth(1)
+            .unwrap()
+            .lines()
+            .take(301)
+            .collect();
+        assert_eq!(kinds.iter().filter(|&&k| k == "1").count(), 1);
+        assert_eq!(kinds.iter().filter(|&&k| k == "0").count(), 300);
     }
     let _ = std::fs::remove_dir_all(dir);
 }

@@ -2,7 +2,7 @@
 //! particles, written by hand.
 //!
 //! Each file is an `UNSTRUCTURED_GRID` of vertex cells, one per particle,
-//! with point data: `id`, `radius`, `velocity`, `force` (contact force),
+//! with point data: `id`, `kind` (0 grain, 1 intruder, …), `radius`, `velocity`, `force` (contact force),
 //! `angular_velocity` and the per-particle stress tensor
 //! $$\sigma_i = \frac{1}{V_i}\sum_{c} \mathbf r_{ic} \otimes \mathbf f_{c},$$
 //! summed over the particle's contacts `c` (branch vector `r_ic` from the
@@ -74,6 +74,10 @@ pub fn write_vtk<S: Space, L: ContactLaw<S>>(
     let _ = writeln!(s, "POINT_DATA {n}\nSCALARS id int 1\nLOOKUP_TABLE default");
     for id in p.ids() {
         let _ = writeln!(s, "{id}");
+    }
+    let _ = writeln!(s, "SCALARS kind int 1\nLOOKUP_TABLE default");
+    for k in p.kinds() {
+        let _ = writeln!(s, "{}", k.0);
     }
     let _ = writeln!(s, "SCALARS radius double 1\nLOOKUP_TABLE default");
     for r in p.radii() {
