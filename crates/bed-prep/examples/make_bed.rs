@@ -90,7 +90,7 @@ fn main() -> Result<(), BedError> {
         let (bed, cached) = cache.get_or_make::<Dim2>(&spec, Parallelism::default(), progress)?;
         report(
             &bed,
-            cached,
+            cached.cached(),
             start.elapsed().as_secs_f64(),
             &cache.path(&spec),
         );
@@ -99,7 +99,7 @@ fn main() -> Result<(), BedError> {
         let (bed, cached) = cache.get_or_make::<Dim3>(&spec, Parallelism::default(), progress)?;
         report(
             &bed,
-            cached,
+            cached.cached(),
             start.elapsed().as_secs_f64(),
             &cache.path(&spec),
         );

@@ -89,18 +89,70 @@ impl BedCache {
     }
 
     /// The bed of `spec`: from the cache if there, else made, stored and
-    /// returned. The flag says whether it came from the cache.
+    /// returned, with where it came from.
+    ///
+    /// A cached file that cannot be used (corrupted, truncated, of another
+    /// format version, or holding another spec) is not an error: it is moved
+    /// aside to `<key>.bed.bad` (and its sidecar to `<key>.bed.json.bad`,
+    /// replacing earlier ones), the bed is made again, and
+    /// [`Origin::Remade`] says what was wrong and where the old file is.
     pub fn get_or_make<S: Space>(
         &self,
         spec: &BedSpec,
         parallelism: Parallelism,
         progress: impl FnMut(&Progress),
-    ) -> Result<(Bed<S>, bool), BedError> {
-        if let Some(bed) = self.get::<S>(spec)? {
-            return Ok((bed, true));
-        }
+    ) -> Result<(Bed<S>, Origin), BedError> {
+        let origin = match self.get::<S>(spec) {
+            Ok(Some(bed)) => return Ok((bed, Origin::Cache)),
+            Ok(None) => Origin::Made,
+            Err(BedError::File { reason, .. }) => {
+                let path = self.path(spec);
+                let aside = self.set_aside(&path)?;
+                Origin::Remade { reason, aside }
+            }
+            Err(e) => return Err(e),
+        };
         let bed = settle::<S>(spec, parallelism, progress)?;
         bed.save(&self.path(spec))?;
-        Ok((bed, false))
+        Ok((bed, origin))
+    }
+
+    /// Moves an unusable bed file (and its sidecar, if any) to `*.bad`.
+    fn set_aside(&self, path: &Path) -> Result<PathBuf, BedError> {
+        let io = |p: &Path, e| BedError::Io {
+            path: p.display().to_string(),
+            source: e,
+        };
+        let aside = PathBuf::from(format!("{}.bad", path.display()));
+        std::fs::rename(path, &aside).map_err(|e| io(path, e))?;
+        let sidecar = PathBuf::from(format!("{}.json", path.display()));
+        if sidecar.exists() {
+            let to = PathBuf::from(format!("{}.bad", sidecar.display()));
+            std::fs::rename(&sidecar, &to).map_err(|e| io(&sidecar, e))?;
+        }
+        Ok(aside)
+    }
+}
+
+/// Where [`BedCache::get_or_make`]'s bed came from.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Origin {
+    /// Read from the cache.
+    Cache,
+    /// Made now (nothing was cached).
+    Made,
+    /// Made now because the cached file could not be used.
+    Remade {
+        /// What was wrong with the cached file.
+        reason: String,
+        /// Where the unusable file was moved.
+        aside: PathBuf,
+    },
+}
+
+impl Origin {
+    /// Whether the bed was read from the cache.
+    pub fn cached(&self) -> bool {
+        *self == Origin::Cache
     }
 }

@@ -27,7 +27,7 @@ pub mod spec;
 
 use dem_core::{Domain, Particles, Space};
 
-pub use cache::{BedCache, cache_key, fnv1a64};
+pub use cache::{BedCache, Origin, cache_key, fnv1a64};
 pub use error::BedError;
 pub use file::{FORMAT_VERSION, Metadata};
 pub use metrics::{BedMetrics, StressSample};

@@ -99,9 +99,38 @@ fn the_cache_settles_a_spec_once() {
     let (b, hit_b) = cache
         .get_or_make::<Dim2>(&spec, Parallelism::Threads(1), |_| {})
         .unwrap();
-    assert!(!hit_a && hit_b);
+    assert_eq!(
+        (hit_a, hit_b),
+        (bed_prep::Origin::Made, bed_prep::Origin::Cache)
+    );
     assert_eq!(bits(&a), bits(&b));
     assert!(cache.path(&spec).exists());
+    // A corrupted cached file (issue 13: it stopped every run with
+    // "checksum mismatch") is moved aside and the bed made again, the same.
+    let path = cache.path(&spec);
+    let mut bytes = std::fs::read(&path).unwrap();
+    let last = bytes.len() - 1;
+    bytes[last] ^= 0xff;
+    std::fs::write(&path, &bytes).unwrap();
+    let (c, origin) = cache
+        .get_or_make::<Dim2>(&spec, Parallelism::Threads(1), |_| {})
+        .unwrap();
+    match origin {
+        bed_prep::Origin::Remade { reason, aside } => {
+            assert!(reason.contains("checksum"), "{reason}");
+            assert_eq!(
+                std::fs::read(&aside).unwrap(),
+                bytes,
+                "the bad file is kept"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!(bits(&a), bits(&c));
+    assert!(
+        cache.get::<Dim2>(&spec).unwrap().is_some(),
+        "the new file reads"
+    );
     std::fs::remove_dir_all(dir).unwrap();
 }
 

@@ -24,6 +24,7 @@ fn law_scene_text() -> String {
     let mut spec = crate::default_scene();
     spec.bed.dimension = 3;
     spec.bed.depth = spec.bed.width;
+    spec.intruder.lateral = vec![0.5, 0.5];
     spec.bed.law = contact_laws::LawSpec {
         tangential_damping: Some(0.5),
         rolling: Some(contact_laws::RollingResistance::new(100.0, 0.1, 0.05).unwrap()),

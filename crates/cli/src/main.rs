@@ -164,10 +164,16 @@ fn bed_for<S: Space>(spec: &BedSpec, par: Parallelism) -> Result<Bed<S>, bed_pre
             spec.grains,
             path.display()
         );
+    } else if let Err(bed_prep::BedError::File { reason, .. }) = cache.get::<S>(spec) {
+        eprintln!(
+            "the cached bed {} cannot be used ({reason}): moving it aside to {}.bad and making the bed again…",
+            path.display(),
+            path.display()
+        );
     }
     let start = Instant::now();
-    let (bed, cached) = cache.get_or_make::<S>(spec, par, progress_line)?;
-    if !cached {
+    let (bed, origin) = cache.get_or_make::<S>(spec, par, progress_line)?;
+    if !origin.cached() {
         eprintln!("bed made in {:.1} s", start.elapsed().as_secs_f64());
     }
     Ok(bed)
@@ -276,10 +282,9 @@ fn run(cli: Cli) -> Result<(), String> {
                 times: &times,
                 dir: &out,
             });
-            let start = Instant::now();
             match run_with(&spec, par, snaps) {
                 Ok(rec) => {
-                    output::print_summary(&rec, start.elapsed().as_secs_f64());
+                    output::print_summary(&rec, rec.wall_seconds);
                     output::write_impact(&rec, &out)?;
                     Ok(())
                 }

@@ -175,7 +175,7 @@ pub fn write_impact(rec: &ImpactRecord, out: &Path) -> Result<(), String> {
     }
     let err = |e: bed_prep::BedError| e.to_string();
     write_atomic(&out.join("timeseries.csv"), csv.as_bytes()).map_err(err)?;
-    if let Some(s) = summary(rec, 0.0) {
+    if let Some(s) = summary(rec, rec.wall_seconds) {
         let json = serde_json::to_vec_pretty(&s).map_err(|e| e.to_string())?;
         write_atomic(&out.join("summary.json"), &json).map_err(err)?;
     }

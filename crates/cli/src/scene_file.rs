@@ -22,7 +22,7 @@ fn quoted(s: &str) -> Vec<&str> {
 
 /// A hint for serde's "unknown field `x`, expected one of `a`, `b`" (and
 /// "unknown variant"): the nearest expected name, if it is close.
-fn hint(message: &str) -> String {
+pub(crate) fn hint(message: &str) -> String {
     if !(message.starts_with("unknown field") || message.starts_with("unknown variant")) {
         return String::new();
     }

@@ -3,9 +3,12 @@
 //! A sweep file:
 //!
 //! ```toml
-//! # Optional: a full scene (as printed by `granimpact scene --print-default`);
-//! # default: the embedded default scene.
-//! # [base] …
+//! # Optional: the scene to start from, relative to this file (default: the
+//! # embedded default scene, as `granimpact scene --print-default` prints it).
+//! # scene = "scene.toml"
+//! # Optional: fields of that scene to change; only those given are changed.
+//! # [base.intruder]
+//! # diameter = 14.0
 //! [speed_ratio]           # v0/v_b, log-spaced
 //! from = 1e-3
 //! to = 1.0
@@ -59,7 +62,10 @@ struct Range {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct SweepFile {
-    base: Option<ImpactSpec>,
+    /// A scene file to start from (relative to the sweep file).
+    scene: Option<String>,
+    /// Fields to change in that scene (or in the default one).
+    base: Option<toml::Table>,
     speed_ratio: Range,
     #[serde(default)]
     positions: Vec<f64>,
@@ -89,14 +95,66 @@ const MAX_RUNS: usize = 100_000;
 /// Parses and expands a sweep file's text (for tests and fuzzing).
 #[cfg(test)]
 pub fn parse_sweep(text: &str) -> Result<Vec<ImpactSpec>, String> {
-    let file: SweepFile = crate::scene_file::parse(text, Path::new("sweep.toml"))?;
-    scenes(&file)
+    let path = Path::new("sweep.toml");
+    let file: SweepFile = crate::scene_file::parse(text, path)?;
+    let base = base_scene(&file, text, path)?;
+    scenes(&file, &base)
+}
+
+/// `over` laid onto `into`: tables merge field by field, anything else
+/// replaces.
+fn merge(into: &mut toml::Table, over: &toml::Table) {
+    for (k, v) in over {
+        match (into.get_mut(k), v) {
+            (Some(toml::Value::Table(a)), toml::Value::Table(b)) => merge(a, b),
+            _ => {
+                into.insert(k.clone(), v.clone());
+            }
+        }
+    }
+}
+
+/// The sweep's base scene: its `scene` file (or the embedded default) with
+/// the `[base]` fields laid over it, checked. `text` and `path` are the
+/// sweep file's, for the error lines.
+fn base_scene(file: &SweepFile, text: &str, path: &Path) -> Result<ImpactSpec, String> {
+    let mut start = match &file.scene {
+        Some(name) => {
+            let at = path.parent().unwrap_or(Path::new(".")).join(name);
+            let scene_text = std::fs::read_to_string(&at).map_err(|e| {
+                format!(
+                    "{}: `scene` = {name:?}: {}: {e}",
+                    path.display(),
+                    at.display()
+                )
+            })?;
+            // Parsed as a scene first, for its own errors with its lines.
+            let scene: ImpactSpec = crate::scene_file::parse(&scene_text, &at)?;
+            toml::Table::try_from(scene).expect("a scene always encodes")
+        }
+        None => toml::Table::try_from(crate::default_scene()).expect("a scene always encodes"),
+    };
+    if let Some(base) = &file.base {
+        merge(&mut start, base);
+    }
+    let spec: ImpactSpec = toml::Value::Table(start)
+        .try_into()
+        .map_err(|e: toml::de::Error| {
+            let message = e.message().trim().replace('\n', " ");
+            format!(
+                "{}: [base]: {message}{}",
+                path.display(),
+                crate::scene_file::hint(&message)
+            )
+        })?;
+    spec.validate()
+        .map_err(|e| crate::scene_file::scene_error(text, path, "base", &e))?;
+    Ok(spec)
 }
 
 /// The scenes of a sweep file, in a fixed order.
-fn scenes(file: &SweepFile) -> Result<Vec<ImpactSpec>, String> {
-    let base = file.base.clone().unwrap_or_else(crate::default_scene);
-    base.validate().map_err(|e| format!("base: {e}"))?;
+fn scenes(file: &SweepFile, base: &ImpactSpec) -> Result<Vec<ImpactSpec>, String> {
+    let base = base.clone();
     let r = &file.speed_ratio;
     if !(r.from > 0.0 && r.to > 0.0 && r.from.is_finite() && r.to.is_finite()) {
         return Err("invalid `speed_ratio.from`/`to`: must be finite and > 0".into());
@@ -144,13 +202,18 @@ fn scenes(file: &SweepFile) -> Result<Vec<ImpactSpec>, String> {
             for &mu in &or_one(&file.mu, base.bed.law.mu) {
                 for &alpha in &or_one(&file.alpha, base.bed.law.alpha) {
                     for &rho in &or_one(&file.intruder_density, base.intruder.density) {
-                        for &pos in &or_one(&file.positions, base.intruder.lateral[0]) {
+                        for &pos in &or_one(&file.positions, base.intruder.lateral_fraction(0)) {
                             for &ratio in &ratios {
                                 let mut s = base.clone();
                                 s.bed.gravity = g;
                                 s.bed.law.mu = mu;
                                 s.bed.law.alpha = alpha;
                                 s.intruder.density = rho;
+                                // The position list sets the first axis;
+                                // the others stay (centred if absent).
+                                if s.intruder.lateral.is_empty() {
+                                    s.intruder.lateral = vec![0.5; s.bed.dimension as usize - 1];
+                                }
                                 s.intruder.lateral[0] = pos;
                                 s.intruder.speed = ratio * s.vb();
                                 s.validate().map_err(|e| {
@@ -300,11 +363,8 @@ pub fn run(
 ) -> Result<(), String> {
     let text = std::fs::read_to_string(spec).map_err(|e| format!("{}: {e}", spec.display()))?;
     let file: SweepFile = crate::scene_file::parse(&text, spec)?;
-    if let Some(base) = &file.base {
-        base.validate()
-            .map_err(|e| crate::scene_file::scene_error(&text, spec, "base", &e))?;
-    }
-    let all = scenes(&file).map_err(|e| {
+    let base = base_scene(&file, &text, spec)?;
+    let all = scenes(&file, &base).map_err(|e| {
         // Point at the sweep field the message names, if any.
         let field = ["speed_ratio", "vary"]
             .into_iter()
@@ -352,7 +412,7 @@ pub fn run(
                     match crate::run_one(s, Parallelism::Threads(threads)) {
                         Ok(rec) => {
                             let secs = t.elapsed().as_secs_f64();
-                            if let Some(sum) = summary(&rec, secs) {
+                            if let Some(sum) = summary(&rec, rec.wall_seconds) {
                                 let json =
                                     serde_json::to_vec_pretty(&sum).expect("summaries encode");
                                 if let Err(e) = write_atomic(
@@ -385,7 +445,7 @@ pub fn run(
                             // beside the finished ones, under a name that
                             // is never read as finished.
                             if let intruder::ImpactError::Unstable { partial, .. } = &e
-                                && let Some(sum) = summary(partial, t.elapsed().as_secs_f64())
+                                && let Some(sum) = summary(partial, partial.wall_seconds)
                             {
                                 let json =
                                     serde_json::to_vec_pretty(&sum).expect("summaries encode");
@@ -409,7 +469,6 @@ pub fn run(
     }
     // The table, from every run file of the whole sweep present here.
     let rows: Vec<Summary> = all.iter().filter_map(|s| load_run(&runs, s)).collect();
-    let base = file.base.clone().unwrap_or_else(crate::default_scene);
     write_table(&rows, &base, &out.join("results.csv"))?;
     eprintln!(
         "{} of {} runs in {}",
@@ -667,4 +726,66 @@ fn fit_series(rows: &[[f64; 8]]) -> Result<serde_json::Value, String> {
     }
     report.insert("means".into(), serde_json::Value::Array(table));
     Ok(serde_json::Value::Object(report))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const ONE_SPEED: &str = "[speed_ratio]\nfrom = 0.1\nto = 0.1\ncount = 1\n";
+
+    #[test]
+    fn a_base_changes_only_the_fields_it_gives() {
+        // Issue 13: `[base]` had to repeat the whole scene ("missing field
+        // `bed`"); now it starts from the embedded default.
+        let text = format!("[base.intruder]\ndiameter = 14.0\n\n{ONE_SPEED}");
+        let scenes = parse_sweep(&text).unwrap();
+        let mut expected = crate::default_scene();
+        expected.intruder.diameter = 14.0;
+        expected.intruder.speed = 0.1 * expected.vb();
+        assert_eq!(scenes, vec![expected]);
+        // No base at all: the default scene.
+        let scenes = parse_sweep(ONE_SPEED).unwrap();
+        assert_eq!(
+            scenes[0].intruder.diameter,
+            crate::default_scene().intruder.diameter
+        );
+        // A typo in a base field: one line with a hint.
+        let e =
+            parse_sweep(&format!("[base.intruder]\ndiamter = 14.0\n\n{ONE_SPEED}")).unwrap_err();
+        assert!(
+            e.contains("[base]") && e.contains("(did you mean `diameter`?)"),
+            "{e}"
+        );
+        assert!(!e.contains('\n'), "{e}");
+        // A range error in a base field names it.
+        let e =
+            parse_sweep(&format!("[base.intruder]\ndiameter = -1.0\n\n{ONE_SPEED}")).unwrap_err();
+        assert!(e.contains("intruder.diameter"), "{e}");
+    }
+
+    #[test]
+    fn a_base_can_start_from_a_scene_file() {
+        let dir =
+            std::env::temp_dir().join(format!("granimpact-sweep-scene-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut scene = crate::default_scene();
+        scene.bed.grains = 300;
+        scene.bed.width = 20.0;
+        std::fs::write(dir.join("small.toml"), toml::to_string(&scene).unwrap()).unwrap();
+        let path = dir.join("sweep.toml");
+        let text =
+            format!("scene = \"small.toml\"\n[base.intruder]\ndiameter = 4.0\n\n{ONE_SPEED}");
+        let file: SweepFile = crate::scene_file::parse(&text, &path).unwrap();
+        let base = base_scene(&file, &text, &path).unwrap();
+        assert_eq!(
+            (base.bed.grains, base.bed.width, base.intruder.diameter),
+            (300, 20.0, 4.0)
+        );
+        let missing = "scene = \"nowhere.toml\"\n".to_string() + ONE_SPEED;
+        let file: SweepFile = crate::scene_file::parse(&missing, &path).unwrap();
+        let e = base_scene(&file, &missing, &path).unwrap_err();
+        assert!(e.contains("nowhere.toml"), "{e}");
+        let _ = std::fs::remove_dir_all(dir);
+    }
 }

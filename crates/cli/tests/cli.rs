@@ -129,6 +129,8 @@ fn impact_runs_and_writes_its_outputs() {
         assert!(summary.get(key).is_some(), "summary lacks {key}");
     }
     assert!(summary.get("incomplete").is_none());
+    // The run's own wall time (issue 13: it was written as 0).
+    assert!(summary["wall_seconds"].as_f64().unwrap() > 0.0, "{summary}");
 
     // An overlap limit of 2 % of a diameter at v0/v_b = 0.5 is crossed in
     // the first collisions: the run stops with a diagnostic, keeps its
@@ -519,6 +521,10 @@ fn a_scene_file_chooses_each_law() {
     let intruder = scene["intruder"].as_table_mut().unwrap();
     intruder.insert("diameter".into(), 3.0.into());
     intruder.insert("speed".into(), 10.0.into());
+    intruder.insert(
+        "lateral".into(),
+        toml::Value::Array(vec![0.5.into(), 0.5.into()]),
+    );
     let path = dir.join("hertz_mindlin.toml");
     std::fs::write(&path, toml::to_string(&scene).unwrap()).unwrap();
     let out = bin()

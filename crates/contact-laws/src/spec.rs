@@ -17,6 +17,18 @@
 //!
 //! A field that belongs to another choice (say `gamma_t` with `tangential =
 //! "mindlin"`) is refused with its name, never silently ignored.
+//!
+//! **What gets compiled.** Each choice is a type, so every combination the
+//! data can select is its own monomorphized engine: 27 per dimension in 3D
+//! (Hookean and power law: 2 dashpots × {frictionless, linear, linear +
+//! rolling}; Hertz: 3 dashpots × {frictionless, linear, Mindlin, and the two
+//! with rolling}), 21 in 2D (no Mindlin). The combinations that make no
+//! sense are refused instead of compiled (`hertz-viscous` needs α = 3/2;
+//! Mindlin needs α = 3/2 and 3D; rolling always takes a spring law, with
+//! `μ = 0` if friction is off). [`LawSpec::visit_table`] compiles the same set
+//! inside a two-kind [`PairTable`]. `bed-prep` and `intruder` instantiate
+//! their entry points once in debug builds, so test binaries share that
+//! code instead of compiling it again.
 
 use serde::{Deserialize, Serialize};
 

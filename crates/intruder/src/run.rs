@@ -68,6 +68,10 @@ pub struct ImpactRecord {
     /// stored in files.
     #[serde(skip)]
     pub engine: dem_core::Stats,
+    /// Wall-clock seconds of the run, from placing the intruder to the
+    /// stop (the bed's making or loading excluded); not stored in files.
+    #[serde(skip)]
+    pub wall_seconds: f64,
     /// Number of bodies simulated (grains + intruder).
     #[serde(default)]
     pub bodies: usize,
@@ -139,6 +143,7 @@ pub fn run_impact_with<S: Space>(
     snapshots: Option<Snapshots<'_>>,
 ) -> Result<ImpactRecord, ImpactError> {
     spec.validate()?;
+    check_bed::<S>(spec, bed)?;
     let runner = Runner {
         spec,
         bed,
@@ -149,6 +154,37 @@ pub fn run_impact_with<S: Space>(
     // (the grain law when the scene gives none), whatever its size.
     let intruder_law = spec.intruder.law.as_ref().unwrap_or(&spec.bed.law);
     spec.bed.law.visit_table::<S, _>(intruder_law, runner)?
+}
+
+/// The scene, the bed and the space must agree: the dimension, and the box
+/// the intruder is placed in (the law may differ: one bed serves several
+/// laws).
+fn check_bed<S: Space>(spec: &ImpactSpec, bed: &Bed<S>) -> Result<(), ImpactError> {
+    use crate::error::invalid;
+    if spec.bed.dimension as usize != S::DIM {
+        return Err(invalid(
+            "bed.dimension",
+            spec.bed.dimension,
+            "the dimension of the space the impact runs in (run_impact::<Dim2> or ::<Dim3>)",
+        ));
+    }
+    if bed.spec.dimension as usize != S::DIM {
+        return Err(invalid(
+            "bed.dimension",
+            bed.spec.dimension,
+            "the dimension of the bed given (its spec disagrees with its space)",
+        ));
+    }
+    if spec.bed.horizontal()[..S::DIM - 1] != bed.spec.horizontal()[..S::DIM - 1]
+        || spec.bed.sides != bed.spec.sides
+    {
+        return Err(invalid(
+            "bed.width",
+            spec.bed.width,
+            "the box of the bed given (width, depth and sides as the bed was made)",
+        ));
+    }
+    Ok(())
 }
 
 struct Runner<'a, S: Space> {
@@ -177,7 +213,7 @@ pub fn launch_position<S: Space>(spec: &ImpactSpec, bed: &Bed<S>) -> S::Vector {
     let h = spec.bed.horizontal();
     let centre = S::from_fn(|k| {
         if k < up {
-            spec.intruder.lateral[k] * h[k]
+            spec.intruder.lateral_fraction(k) * h[k]
         } else {
             0.0
         }
@@ -206,6 +242,7 @@ fn impact<S: Space, L: ContactLaw<S>>(
     parallelism: Parallelism,
     snapshots: Option<Snapshots<'_>>,
 ) -> Result<ImpactRecord, ImpactError> {
+    let started = std::time::Instant::now();
     let up = S::DIM - 1;
     let mut particles = bed.particles.clone();
     let n = particles.len();
@@ -399,6 +436,7 @@ fn impact<S: Space, L: ContactLaw<S>>(
         engine: sim.stats(),
         bodies: sim.particles().len(),
         incomplete: None,
+        wall_seconds: started.elapsed().as_secs_f64(),
     };
     match failure {
         None => Ok(record),

@@ -18,8 +18,9 @@ pub struct IntruderSpec {
     /// Impact speed `v0` (> 0), downward.
     pub speed: f64,
     /// Lateral position as fractions of the bed's width (and depth in 3D),
-    /// each in [0, 1]; default the centre.
-    #[serde(default = "centre")]
+    /// each in [0, 1]: one entry in 2D, two in 3D; absent (empty): the
+    /// centre.
+    #[serde(default)]
     pub lateral: Vec<f64>,
     /// Gap between the intruder and the highest grain under it at launch, in
     /// mean grain diameters (≥ 0, default 0.01: ≪ d, so the intruder
@@ -33,10 +34,6 @@ pub struct IntruderSpec {
     /// how contacts are told apart.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub law: Option<LawSpec>,
-}
-
-fn centre() -> Vec<f64> {
-    vec![0.5, 0.5]
 }
 
 fn default_gap() -> f64 {
@@ -128,6 +125,14 @@ fn positive(field: &'static str, v: f64) -> Result<(), ImpactError> {
     }
 }
 
+impl IntruderSpec {
+    /// The lateral fraction along horizontal axis `k` (0.5, the centre, when
+    /// `lateral` is absent).
+    pub fn lateral_fraction(&self, k: usize) -> f64 {
+        self.lateral.get(k).copied().unwrap_or(0.5)
+    }
+}
+
 impl ImpactSpec {
     /// The paper's Fig. 3a scene: 2D, D = 7, d = 1, σ_g = 1, K = 785,
     /// σ_i = 4, g = 0.1, μ = 0, α = 1, on a bed of `grains` disks, at
@@ -141,7 +146,7 @@ impl ImpactSpec {
                 diameter: 7.0,
                 density: 4.0,
                 speed: speed_ratio * vb,
-                lateral: centre(),
+                lateral: vec![0.5],
                 gap: 0.01,
                 law: None,
             },
@@ -186,16 +191,13 @@ impl ImpactSpec {
         positive("intruder.density", i.density)?;
         positive("intruder.speed", i.speed)?;
         let need = self.bed.dimension as usize - 1;
-        if i.lateral.len() < need
-            || i.lateral
-                .iter()
-                .take(need)
-                .any(|x| !(0.0..=1.0).contains(x))
+        if !(i.lateral.is_empty() || i.lateral.len() == need)
+            || i.lateral.iter().any(|x| !(0.0..=1.0).contains(x))
         {
             return Err(invalid(
                 "intruder.lateral",
                 format!("{:?}", i.lateral),
-                "one fraction in [0, 1] per horizontal axis",
+                "one fraction in [0, 1] per horizontal axis (1 in 2D, 2 in 3D), or absent for the centre",
             ));
         }
         if !(i.gap.is_finite() && i.gap >= 0.0) {
