@@ -82,7 +82,7 @@ impl Scene {
                 let made = settle::<Dim3>(&spec, par, |p| last = Some(*p));
                 let wall = start.elapsed().as_secs_f64();
                 match made {
-                    Err(BedError::NotSettled { .. }) | Ok(_) => {}
+                    Err(BedError::NotSettled(_)) | Ok(_) => {}
                     Err(e) => return Err(e.to_string()),
                 }
                 let p = last.ok_or("the settling protocol reported no progress")?;

@@ -22,33 +22,24 @@ pub enum BedError {
     #[error(transparent)]
     Law(#[from] contact_laws::ParameterError),
     /// Settling did not reach the static criterion within the step budget.
+    #[error("bed not static after {0}")]
+    NotSettled(StaticNumbers),
+    /// A bed read from a file is not static under the scene's law (and the
+    /// scene did not ask for it to be relaxed).
     #[error(
-        "bed not static after {steps} steps: kinetic energy per grain {kinetic:.3e} m g d \
-         (limit {kinetic_limit:.1e}), max load-bearing speed {speed:.3e} sqrt(g d) (limit \
-         {speed_limit:.1e}), max rattler speed {rattler_speed:.3e} sqrt(g d) (limit \
-         {rattler_speed_limit:.1e}), force residual {residual:.3e} (limit {residual_limit:.1e})"
+        "the bed file is not static under the scene's law: {0}; set `bed.relax = true` to relax it first (data files carry no tangential history, so a frictional bed needs it)"
     )]
-    NotSettled {
-        /// Steps taken.
-        steps: u64,
-        /// Kinetic energy per grain reached, in units of `m̄ g d̄`.
-        kinetic: f64,
-        /// Its limit.
-        kinetic_limit: f64,
-        /// Largest speed of a load-bearing grain (at least D contacts), in
-        /// units of `sqrt(g d̄)`.
-        speed: f64,
-        /// Its limit.
-        speed_limit: f64,
-        /// Largest speed of a rattler (fewer than D contacts), in units of
-        /// `sqrt(g d̄)`.
-        rattler_speed: f64,
-        /// Its limit.
-        rattler_speed_limit: f64,
-        /// Force-balance residual reached.
-        residual: f64,
-        /// Its limit.
-        residual_limit: f64,
+    NotStatic(StaticNumbers),
+    /// A value the bed cannot take, with a reason worked out from the bed
+    /// (e.g. an overlap above the scene's limit).
+    #[error("invalid bed parameter `{field}` = {value}: must be {allowed}")]
+    Refused {
+        /// The field, as written in a specification file.
+        field: &'static str,
+        /// The value given.
+        value: String,
+        /// Why, and the range it must be in.
+        allowed: String,
     },
     /// A bed or data file is malformed.
     #[error("{path}: {reason}")]
@@ -76,6 +67,58 @@ pub(crate) fn invalid(
     BedError::InvalidParameter {
         field,
         value: value.to_string(),
+        allowed,
+    }
+}
+
+/// How far a bed is from the static criterion ([`crate::Protocol`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StaticNumbers {
+    /// Steps taken.
+    pub steps: u64,
+    /// Kinetic energy per grain reached, in units of `m̄ g d̄`.
+    pub kinetic: f64,
+    /// Its limit.
+    pub kinetic_limit: f64,
+    /// Largest speed of a load-bearing grain (at least D contacts), in
+    /// units of `sqrt(g d̄)`.
+    pub speed: f64,
+    /// Its limit.
+    pub speed_limit: f64,
+    /// Largest speed of a rattler (fewer than D contacts), in units of
+    /// `sqrt(g d̄)`.
+    pub rattler_speed: f64,
+    /// Its limit.
+    pub rattler_speed_limit: f64,
+    /// Force-balance residual reached.
+    pub residual: f64,
+    /// Its limit.
+    pub residual_limit: f64,
+}
+
+impl std::fmt::Display for StaticNumbers {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} steps: kinetic energy per grain {:.3e} m g d (limit {:.1e}), max load-bearing speed {:.3e} sqrt(g d) (limit {:.1e}), max rattler speed {:.3e} sqrt(g d) (limit {:.1e}), force residual {:.3e} (limit {:.1e})",
+            self.steps,
+            self.kinetic,
+            self.kinetic_limit,
+            self.speed,
+            self.speed_limit,
+            self.rattler_speed,
+            self.rattler_speed_limit,
+            self.residual,
+            self.residual_limit
+        )
+    }
+}
+
+/// [`invalid`] with an explanation made at run time.
+pub(crate) fn invalid_owned(field: &'static str, value: String, allowed: String) -> BedError {
+    BedError::Refused {
+        field,
+        value,
         allowed,
     }
 }

@@ -3,22 +3,24 @@
 //! documented static criterion holds ([`Protocol`]), measured
 //! ([`BedMetrics`]), stored in versioned checksummed files with a JSON
 //! sidecar, cached by a hash of the spec ([`BedCache`]), and exchanged with
-//! LAMMPS ([`lammps::DataFile`]).
+//! LAMMPS ([`lammps::DataFile`]; a bed read from a data file, checked and
+//! measured under a scene's law: [`read_lammps_bed`]).
 //!
 //! ```no_run
 //! use bed_prep::{BedCache, BedSpec};
 //! use dem_core::{Dim2, Parallelism};
 //! // The paper's 10,000-disk bed, made once and then read from the cache.
 //! let spec = BedSpec::paper_2d(10_000);
-//! let (bed, cached) = BedCache::default_location()
+//! let (bed, origin) = BedCache::default_location()
 //!     .get_or_make::<Dim2>(&spec, Parallelism::default(), |p| eprintln!("{p:?}"))?;
-//! println!("φ = {:.3}, Z = {:.2}, cached: {cached}", bed.metrics.packing_fraction, bed.metrics.coordination);
+//! println!("φ = {:.3}, Z = {:.2}, cached: {}", bed.metrics.packing_fraction, bed.metrics.coordination, origin.cached());
 //! # Ok::<(), bed_prep::BedError>(())
 //! ```
 
 pub mod cache;
 pub mod error;
 pub mod file;
+pub mod from_file;
 pub mod generate;
 pub mod lammps;
 pub mod metrics;
@@ -30,6 +32,7 @@ use dem_core::{Domain, Particles, Space};
 pub use cache::{BedCache, Origin, cache_key, fnv1a64};
 pub use error::BedError;
 pub use file::{FORMAT_VERSION, Metadata};
+pub use from_file::read_lammps_bed;
 pub use metrics::{BedMetrics, StressSample};
 pub use settle::{Phase, Progress, contact_time, settle};
 pub use spec::{BedSpec, Placement, Protocol, Sides, SizeDistribution};

@@ -3,7 +3,7 @@
 use std::ops::ControlFlow;
 
 use contact_laws::{ContactLaw, LawSpec, LawVisitor};
-use dem_core::{Config, Parallelism, Simulation, Space};
+use dem_core::{Config, Domain, Parallelism, Particles, Simulation, Space};
 
 use crate::Bed;
 use crate::error::BedError;
@@ -93,23 +93,106 @@ fn settle_with<S: Space>(
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<Bed<S>, BedError> {
     spec.validate()?;
+    if spec.file.is_some() {
+        return Err(crate::error::invalid(
+            "file",
+            spec.file.as_deref().unwrap_or(""),
+            "absent for a generated bed (read file beds with `bed_prep::from_file`)",
+        ));
+    }
+    let particles = initial_grains::<S>(spec)?;
+    let domain = container::<S>(spec)?;
+    finish_with::<S>(
+        spec,
+        Start::Generated { particles, domain },
+        parallelism,
+        progress,
+    )
+}
+
+/// Where the protocol starts.
+pub(crate) enum Start<S: Space> {
+    /// Loose generated grains: fall, damp, ramp, release, verify.
+    Generated {
+        particles: Particles<S>,
+        domain: Domain<S>,
+    },
+    /// Grains read from elsewhere, meant to be at rest under the spec's
+    /// gravity: overlaps above `max_overlap` (of the smaller diameter) are
+    /// refused; then, if they are not static, damped, released and verified
+    /// when `relax`, else refused with their numbers.
+    Given {
+        particles: Particles<S>,
+        domain: Domain<S>,
+        max_overlap: f64,
+        relax: bool,
+    },
+}
+
+/// Runs the protocol from `start` under the spec's law (one instance per
+/// space: the progress callback is behind a reference).
+pub(crate) fn finish_with<S: Space>(
+    spec: &BedSpec,
+    start: Start<S>,
+    parallelism: Parallelism,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<Bed<S>, BedError> {
     spec.law.visit::<S, _>(Settler {
         spec,
+        start,
         parallelism,
         progress,
     })?
 }
 
-struct Settler<'a, F> {
+struct Settler<'a, S: Space, F> {
     spec: &'a BedSpec,
+    start: Start<S>,
     parallelism: Parallelism,
     progress: F,
 }
 
-impl<S: Space, F: FnMut(&Progress)> LawVisitor<S> for Settler<'_, F> {
+impl<S: Space, F: FnMut(&Progress)> LawVisitor<S> for Settler<'_, S, F> {
     type Output = Result<Bed<S>, BedError>;
     fn visit<L: ContactLaw<S> + Copy + core::fmt::Debug + 'static>(self, law: L) -> Self::Output {
-        run_protocol::<S, L, F>(self.spec, law, self.parallelism, self.progress)
+        run_protocol::<S, L, F>(self.spec, law, self.start, self.parallelism, self.progress)
+    }
+}
+
+/// Refuses overlaps above `max_overlap` of the smaller diameter, naming the
+/// pair (walls count with the body's own diameter).
+fn check_overlaps<S: Space, L: ContactLaw<S>>(
+    sim: &Simulation<S, L>,
+    max_overlap: f64,
+) -> Result<(), BedError> {
+    let p = sim.particles();
+    let r = p.radii();
+    let mut worst: Option<(f64, u32, Option<u32>)> = None;
+    for c in sim.contacts() {
+        let (d_min, j) = match c.partner {
+            dem_core::Partner::Particle(j) => (2.0 * r[c.i].min(r[j]), Some(p.ids()[j])),
+            dem_core::Partner::Wall(_) => (2.0 * r[c.i], None),
+        };
+        let ratio = c.overlap / d_min;
+        if worst.is_none_or(|w| ratio > w.0) {
+            worst = Some((ratio, p.ids()[c.i], j));
+        }
+    }
+    match worst {
+        Some((ratio, i, j)) if ratio > max_overlap => {
+            let between = match j {
+                Some(j) => format!("grains {i} and {j}"),
+                None => format!("grain {i} and a wall"),
+            };
+            Err(crate::error::invalid_owned(
+                "max_overlap",
+                format!("{max_overlap}"),
+                format!(
+                    "above the bed's largest overlap, {ratio:.4} of the smaller diameter, between {between} (counted from 0 in increasing atom-id order)"
+                ),
+            ))
+        }
+        _ => Ok(()),
     }
 }
 
@@ -120,11 +203,19 @@ fn down<S: Space>(g: f64) -> S::Vector {
 fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
     spec: &BedSpec,
     law: L,
+    start: Start<S>,
     parallelism: Parallelism,
     mut progress: F,
 ) -> Result<Bed<S>, BedError> {
-    let particles = initial_grains::<S>(spec)?;
-    let domain = container::<S>(spec)?;
+    let (particles, domain, given) = match start {
+        Start::Generated { particles, domain } => (particles, domain, None),
+        Start::Given {
+            particles,
+            domain,
+            max_overlap,
+            relax,
+        } => (particles, domain, Some((max_overlap, relax))),
+    };
     let n = particles.len() as f64;
     let d_mean = particles.radii().iter().sum::<f64>() * 2.0 / n;
     let m_mean = particles.masses().iter().sum::<f64>() / n;
@@ -145,7 +236,12 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
         .map(|x| S::component(x, S::DIM - 1))
         .fold(0.0, f64::max);
     let p = &spec.protocol;
-    let g_prep = p.prep_gravity.unwrap_or(spec.gravity);
+    // A given bed is already under the spec's gravity: no preparation one.
+    let g_prep = if given.is_some() {
+        spec.gravity
+    } else {
+        p.prep_gravity.unwrap_or(spec.gravity)
+    };
     let g_max = g_prep.max(spec.gravity);
     // Time step from the fastest collision expected: grains falling from the
     // top of the column.
@@ -160,10 +256,16 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
     }
     let dt = p.dt_fraction * t_c;
     let t_g = |g: f64| (d_mean / g).sqrt();
-    let cfg = Config::<S>::new(dt)
+    let mut cfg = Config::<S>::new(dt)
         .with_gravity(down::<S>(g_prep))
         .with_skin(0.1 * d_min)
         .with_parallelism(parallelism);
+    if let Some((max_overlap, _)) = given {
+        // A given bed's overlaps are checked below, against the scene's
+        // limit and with the pair named; the engine's own guard must not
+        // stop it first.
+        cfg.max_overlap_ratio = cfg.max_overlap_ratio.max(2.0 * max_overlap);
+    }
     let mut sim = Simulation::new(particles, law, domain, cfg)?;
     let mut run = Runner {
         progress: &mut progress,
@@ -174,12 +276,6 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
         budget: p.max_steps,
     };
 
-    // 1. Fall.
-    let fall_steps = (2.0 * (2.0 * top / g_prep).sqrt() / dt).ceil() as u64;
-    run.advance(&mut sim, Phase::Fall, fall_steps, g_prep, |_| false)?;
-
-    // 2. Damp.
-    sim.set_drag(p.drag / t_g(g_prep))?;
     // The static criterion under gravity `g`, thresholds times `factor`.
     // Rattlers are only told apart (one pass over the contacts) when some
     // grain is faster than the load-bearing limit.
@@ -193,6 +289,54 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
                     && rattling < factor * p.rattler_speed_threshold
             })
     };
+    let not_settled = |s: &Simulation<S, L>, steps: u64, relaxed: bool| {
+        let (kinetic, _, residual) = static_numbers(s, spec.gravity, m_mean, d_mean);
+        let (speed, rattler_speed, _) = speeds_by_load(s, spec.gravity, d_mean);
+        let numbers = crate::error::StaticNumbers {
+            steps,
+            kinetic,
+            kinetic_limit: p.kinetic_threshold,
+            speed,
+            speed_limit: p.speed_threshold,
+            rattler_speed,
+            rattler_speed_limit: p.rattler_speed_threshold,
+            residual,
+            residual_limit: p.force_threshold,
+        };
+        if given.is_some() && !relaxed {
+            BedError::NotStatic(numbers)
+        } else {
+            BedError::NotSettled(numbers)
+        }
+    };
+
+    match given {
+        // 1. Fall.
+        None => {
+            let fall_steps = (2.0 * (2.0 * top / g_prep).sqrt() / dt).ceil() as u64;
+            run.advance(&mut sim, Phase::Fall, fall_steps, g_prep, |_| false)?;
+        }
+        // 0. A given bed: its overlaps, then static as it is, or relaxed.
+        Some((max_overlap, relax)) => {
+            check_overlaps(&sim, max_overlap)?;
+            if holds(&sim, spec.gravity, 1.0) {
+                let metrics = BedMetrics::measure(&sim, spec, 0, dt);
+                let domain = sim.domain().clone();
+                return Ok(Bed {
+                    spec: spec.clone(),
+                    particles: sim.into_particles(),
+                    domain,
+                    metrics,
+                });
+            }
+            if !relax {
+                return Err(not_settled(&sim, 0, false));
+            }
+        }
+    }
+
+    // 2. Damp.
+    sim.set_drag(p.drag / t_g(g_prep))?;
     run.advance(&mut sim, Phase::Damp, u64::MAX, g_prep, |s| {
         s.step_count().is_multiple_of(50) && holds(s, g_prep, p.damp_factor)
     })?;
@@ -230,19 +374,7 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
         })?;
     let steps = run.steps;
     if !done {
-        let (kinetic, _, residual) = static_numbers(&sim, g, m_mean, d_mean);
-        let (speed, rattler_speed, _) = speeds_by_load(&sim, g, d_mean);
-        return Err(BedError::NotSettled {
-            steps,
-            kinetic,
-            kinetic_limit: p.kinetic_threshold,
-            speed,
-            speed_limit: p.speed_threshold,
-            rattler_speed,
-            rattler_speed_limit: p.rattler_speed_threshold,
-            residual,
-            residual_limit: p.force_threshold,
-        });
+        return Err(not_settled(&sim, steps, true));
     }
     let metrics = BedMetrics::measure(&sim, spec, steps, dt);
     let domain = sim.domain().clone();

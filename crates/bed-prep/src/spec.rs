@@ -165,9 +165,13 @@ impl Default for Protocol {
 pub struct BedSpec {
     /// 2 (disks) or 3 (spheres).
     pub dimension: u8,
-    /// Number of grains (≥ 1).
+    /// Number of grains (≥ 1). For a bed read from a `file`: absent (0), or
+    /// the file's count.
+    #[serde(default)]
     pub grains: usize,
-    /// Horizontal extent along x (> 0).
+    /// Horizontal extent along x (> 0). For a `file` bed: absent (0), or the
+    /// file's box.
+    #[serde(default)]
     pub width: f64,
     /// Horizontal extent along y in 3D (> 0; ignored in 2D).
     #[serde(default)]
@@ -185,7 +189,9 @@ pub struct BedSpec {
     /// Gravitational acceleration of the finished bed (> 0), along −y (2D)
     /// or −z (3D).
     pub gravity: f64,
-    /// Seed of the portable RNG (PCG-64) used for sizes and placement.
+    /// Seed of the portable RNG (PCG-64) used for sizes and placement
+    /// (default 1).
+    #[serde(default = "default_seed")]
     pub seed: u64,
     /// Initial placement.
     #[serde(default)]
@@ -193,6 +199,27 @@ pub struct BedSpec {
     /// Settling protocol.
     #[serde(default)]
     pub protocol: Protocol,
+    /// A LAMMPS data file to take the grains from instead of generating
+    /// them (see [`crate::from_file`]; a relative path is resolved by the
+    /// caller, e.g. against the scene file's folder).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// The floor's height in the file's coordinates (`file` beds only;
+    /// default: the box's lower vertical bound).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub floor: Option<f64>,
+    /// Relax a `file` bed that is not static under this law (damped, then
+    /// verified with the protocol's static criterion) instead of refusing it.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub relax: bool,
+    /// FNV-1a-64 of the `file`'s bytes, recorded when it is read; a spec
+    /// that gives one refuses a file that has changed since.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file_fnv: Option<String>,
+}
+
+fn default_seed() -> u64 {
+    1
 }
 
 fn positive(field: &'static str, v: f64) -> Result<(), BedError> {
@@ -267,6 +294,10 @@ impl BedSpec {
             seed: 1,
             placement: Placement::Lattice,
             protocol: Protocol::default(),
+            file: None,
+            floor: None,
+            relax: false,
+            file_fnv: None,
         }
     }
 
@@ -307,6 +338,10 @@ impl BedSpec {
             seed: 1,
             placement: Placement::Lattice,
             protocol: Protocol::default(),
+            file: None,
+            floor: None,
+            relax: false,
+            file_fnv: None,
         }
     }
 
@@ -315,12 +350,49 @@ impl BedSpec {
         if self.dimension != 2 && self.dimension != 3 {
             return Err(invalid("dimension", self.dimension, "2 or 3"));
         }
-        if self.grains == 0 || self.grains > 100_000_000 {
-            return Err(invalid("grains", self.grains, "in 1..=100000000"));
-        }
-        positive("width", self.width)?;
-        if self.dimension == 3 {
-            positive("depth", self.depth)?;
+        if self.file.is_some() {
+            // The grains and the box come from the file; what is given here
+            // must match it (checked when it is read).
+            if self.sizes != SizeDistribution::default() {
+                return Err(invalid(
+                    "sizes",
+                    "(given)",
+                    "absent with `file` (the file has the sizes)",
+                ));
+            }
+            if self.placement != Placement::default() {
+                return Err(invalid(
+                    "placement",
+                    "(given)",
+                    "absent with `file` (the file has the positions)",
+                ));
+            }
+            if let Some(f) = self.floor
+                && !f.is_finite()
+            {
+                return Err(invalid("floor", f, "finite"));
+            }
+        } else {
+            if self.grains == 0 || self.grains > 100_000_000 {
+                return Err(invalid("grains", self.grains, "in 1..=100000000"));
+            }
+            positive("width", self.width)?;
+            if self.dimension == 3 {
+                positive("depth", self.depth)?;
+            }
+            if let Some(f) = self.floor {
+                return Err(invalid("floor", f, "absent unless `file` is given"));
+            }
+            if self.relax {
+                return Err(invalid("relax", "true", "absent unless `file` is given"));
+            }
+            if self.file_fnv.is_some() {
+                return Err(invalid(
+                    "file_fnv",
+                    "(given)",
+                    "absent unless `file` is given",
+                ));
+            }
         }
         positive("density", self.density)?;
         positive("gravity", self.gravity)?;
