@@ -102,6 +102,13 @@ impl BedCache {
         parallelism: Parallelism,
         progress: impl FnMut(&Progress),
     ) -> Result<(Bed<S>, Origin), BedError> {
+        if spec.file.is_some() {
+            return Err(crate::error::invalid(
+                "file",
+                spec.file.as_deref().unwrap_or(""),
+                "absent here (a file bed is read by BedCache::get_or_load)",
+            ));
+        }
         let origin = match self.get::<S>(spec) {
             Ok(Some(bed)) => return Ok((bed, Origin::Cache)),
             Ok(None) => Origin::Made,
@@ -115,6 +122,36 @@ impl BedCache {
         let bed = settle::<S>(spec, parallelism, progress)?;
         bed.save(&self.path(spec))?;
         Ok((bed, origin))
+    }
+
+    /// The bed of `spec`, generated ([`BedCache::get_or_make`]) or read from
+    /// its LAMMPS `file` ([`crate::read_lammps_bed`], overlaps limited to
+    /// `max_overlap`). A file bed that is static as read is not cached
+    /// (reading it is cheap); one the spec asks to relax is cached under the
+    /// spec with the file's count, box and FNV, so a changed file is relaxed
+    /// again.
+    pub fn get_or_load<S: Space>(
+        &self,
+        spec: &BedSpec,
+        max_overlap: f64,
+        parallelism: Parallelism,
+        mut progress: impl FnMut(&Progress),
+    ) -> Result<(Bed<S>, Origin), BedError> {
+        let Some(file) = &spec.file else {
+            return self.get_or_make::<S>(spec, parallelism, progress);
+        };
+        let path = Path::new(file);
+        if !spec.relax {
+            let bed = crate::read_lammps_bed::<S>(spec, path, max_overlap, parallelism, progress)?;
+            return Ok((bed, Origin::Made));
+        }
+        let filled = crate::from_file::file_bed_spec::<S>(spec, path)?;
+        if let Ok(Some(bed)) = self.get::<S>(&filled) {
+            return Ok((bed, Origin::Cache));
+        }
+        let bed = crate::read_lammps_bed::<S>(spec, path, max_overlap, parallelism, &mut progress)?;
+        bed.save(&self.path(&bed.spec))?;
+        Ok((bed, Origin::Made))
     }
 
     /// Moves an unusable bed file (and its sidecar, if any) to `*.bad`.

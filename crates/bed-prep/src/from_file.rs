@@ -94,6 +94,17 @@ pub fn read_lammps_bed<S: Space>(
     )
 }
 
+/// The spec of the bed `read_lammps_bed` would return (the file's count,
+/// box and FNV filled in), after every check that needs only the file: the
+/// cache key of a relaxed file bed.
+pub fn file_bed_spec<S: Space>(spec: &BedSpec, path: &Path) -> Result<BedSpec, BedError> {
+    let bytes = std::fs::read(path).map_err(|e| io_error(path, e))?;
+    let fnv = format!("{:016x}", fnv1a64(&bytes));
+    let text = String::from_utf8(bytes).map_err(|_| file_error(path, "not a text file"))?;
+    let data = DataFile::parse(&text, path)?;
+    Ok(place::<S>(spec, &data, path, fnv)?.1)
+}
+
 /// The grains of `data` in the bed's frame and the spec with the file's
 /// count and box, after every check that needs only the file.
 fn place<S: Space>(

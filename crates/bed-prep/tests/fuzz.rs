@@ -137,6 +137,37 @@ proptest! {
             let _ = d.to_particles::<Dim3>();
         }
     }
+
+    #[test]
+    fn a_scene_bed_from_a_mutated_file_is_read_or_refused_with_one_line(
+        e in edits(),
+        tokens in prop::collection::vec((0.0..1.0f64, 0..TOKENS.len()), 0..4),
+    ) {
+        // The whole file-bed path (parse, dimension, box, masses, overlaps,
+        // static criterion under the law): an error is one line, never a
+        // panic; a bed it returns is finite.
+        let (_, text) = valid();
+        let bytes = mutate(text.as_bytes(), &e);
+        let mut words: Vec<String> = String::from_utf8_lossy(&bytes).split(' ').map(str::to_string).collect();
+        for (at, k) in tokens {
+            let i = ((at * words.len() as f64) as usize).min(words.len().saturating_sub(1));
+            if let Some(w) = words.get_mut(i) {
+                *w = TOKENS[k].to_string();
+            }
+        }
+        let path = std::env::temp_dir().join(format!("bed-prep-fuzz-{}.data", std::process::id()));
+        std::fs::write(&path, words.join(" ")).unwrap();
+        let spec = BedSpec {
+            grains: 0,
+            width: 0.0,
+            file: Some(path.display().to_string()),
+            ..BedSpec::paper_2d(24)
+        };
+        match bed_prep::read_lammps_bed::<Dim2>(&spec, &path, 0.5, Parallelism::Sequential, |_| {}) {
+            Ok(bed) => prop_assert!(bed.particles.positions().iter().all(|x| x.iter().all(|c| c.is_finite()))),
+            Err(err) => prop_assert!(!err.to_string().contains('\n'), "{err}"),
+        }
+    }
 }
 
 #[test]

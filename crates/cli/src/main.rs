@@ -35,6 +35,11 @@ enum Command {
         /// Scene file (TOML); default: the embedded default scene.
         #[arg(long)]
         scene: Option<PathBuf>,
+        /// Read the bed from this LAMMPS data file instead (the scene gives
+        /// the law, gravity, density and sides), check it and print its
+        /// metrics.
+        #[arg(long)]
+        from: Option<PathBuf>,
         /// Also write the bed as a LAMMPS data file here.
         #[arg(long)]
         lammps: Option<PathBuf>,
@@ -132,9 +137,16 @@ fn read_scene(path: Option<&Path>) -> Result<ImpactSpec, String> {
         return Ok(default_scene());
     };
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let spec: ImpactSpec = scene_file::parse(&text, path)?;
+    let mut spec: ImpactSpec = scene_file::parse(&text, path)?;
     spec.validate()
         .map_err(|e| scene_file::scene_error(&text, path, "", &e))?;
+    // A bed file is named relative to the scene file.
+    if let Some(file) = &spec.bed.file
+        && Path::new(file).is_relative()
+    {
+        let dir = path.parent().unwrap_or(Path::new("."));
+        spec.bed.file = Some(dir.join(file).display().to_string());
+    }
     Ok(spec)
 }
 
@@ -155,8 +167,22 @@ fn progress_line(p: &bed_prep::Progress) {
     }
 }
 
-fn bed_for<S: Space>(spec: &BedSpec, par: Parallelism) -> Result<Bed<S>, bed_prep::BedError> {
+fn bed_for<S: Space>(scene: &ImpactSpec, par: Parallelism) -> Result<Bed<S>, bed_prep::BedError> {
+    let spec = &scene.bed;
     let cache = BedCache::default_location();
+    let start = Instant::now();
+    if let Some(file) = &spec.file {
+        eprintln!("reading the bed from {file}…");
+        let (bed, _) = cache.get_or_load::<S>(spec, scene.max_overlap, par, progress_line)?;
+        if bed.metrics.steps > 0 {
+            eprintln!(
+                "bed relaxed in {} steps, {:.1} s",
+                bed.metrics.steps,
+                start.elapsed().as_secs_f64()
+            );
+        }
+        return Ok(bed);
+    }
     let path = cache.path(spec);
     if !path.exists() {
         eprintln!(
@@ -171,7 +197,6 @@ fn bed_for<S: Space>(spec: &BedSpec, par: Parallelism) -> Result<Bed<S>, bed_pre
             path.display()
         );
     }
-    let start = Instant::now();
     let (bed, origin) = cache.get_or_make::<S>(spec, par, progress_line)?;
     if !origin.cached() {
         eprintln!("bed made in {:.1} s", start.elapsed().as_secs_f64());
@@ -188,12 +213,17 @@ fn run_with(
     par: Parallelism,
     snaps: Option<intruder::Snapshots<'_>>,
 ) -> Result<ImpactRecord, intruder::ImpactError> {
+    // A file bed's spec has the file's count, box and checksum filled in:
+    // the scene takes it, so outputs name the exact bed.
+    let mut spec = spec.clone();
     if spec.bed.dimension == 2 {
-        let bed = bed_for::<Dim2>(&spec.bed, par)?;
-        intruder::run_impact_with(spec, &bed, par, snaps)
+        let bed = bed_for::<Dim2>(&spec, par)?;
+        spec.bed = bed.spec.clone();
+        intruder::run_impact_with(&spec, &bed, par, snaps)
     } else {
-        let bed = bed_for::<Dim3>(&spec.bed, par)?;
-        intruder::run_impact_with(spec, &bed, par, snaps)
+        let bed = bed_for::<Dim3>(&spec, par)?;
+        spec.bed = bed.spec.clone();
+        intruder::run_impact_with(&spec, &bed, par, snaps)
     }
 }
 
@@ -219,8 +249,23 @@ fn run(cli: Cli) -> Result<(), String> {
             print!("{}", annotate_law_choices(&text));
             Ok(())
         }
-        Command::Bed { scene, lammps } => {
-            let spec = read_scene(scene.as_deref())?;
+        Command::Bed {
+            scene,
+            from,
+            lammps,
+        } => {
+            let mut spec = read_scene(scene.as_deref())?;
+            if let Some(file) = from {
+                spec.bed = BedSpec {
+                    grains: 0,
+                    width: 0.0,
+                    depth: 0.0,
+                    sizes: Default::default(),
+                    placement: Default::default(),
+                    file: Some(file.display().to_string()),
+                    ..spec.bed
+                };
+            }
             let report = |m: &bed_prep::BedMetrics, n: usize| {
                 println!(
                     "{n} grains; packing fraction {:.4}; coordination {:.3}; rattlers {:.3}",
@@ -238,22 +283,24 @@ fn run(cli: Cli) -> Result<(), String> {
                 );
             };
             if spec.bed.dimension == 2 {
-                let bed = bed_for::<Dim2>(&spec.bed, par).map_err(|e| e.to_string())?;
+                let bed = bed_for::<Dim2>(&spec, par).map_err(|e| e.to_string())?;
                 report(&bed.metrics, bed.particles.len());
                 if let Some(path) = lammps {
                     output::write_lammps(&bed, &path)?;
                 }
             } else {
-                let bed = bed_for::<Dim3>(&spec.bed, par).map_err(|e| e.to_string())?;
+                let bed = bed_for::<Dim3>(&spec, par).map_err(|e| e.to_string())?;
                 report(&bed.metrics, bed.particles.len());
                 if let Some(path) = lammps {
                     output::write_lammps(&bed, &path)?;
                 }
             }
-            println!(
-                "cached at {}",
-                BedCache::default_location().path(&spec.bed).display()
-            );
+            if spec.bed.file.is_none() {
+                println!(
+                    "cached at {}",
+                    BedCache::default_location().path(&spec.bed).display()
+                );
+            }
             Ok(())
         }
         Command::Impact {

@@ -594,3 +594,109 @@ fn a_scene_file_chooses_each_law() {
     );
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn a_scene_can_start_from_a_lammps_data_file() {
+    let dir = tmp("from-file");
+    let scene = small_scene(&dir);
+    let data = dir.join("bed.data");
+    let out = bin()
+        .args([
+            "bed",
+            "--scene",
+            scene.to_str().unwrap(),
+            "--lammps",
+            data.to_str().unwrap(),
+        ])
+        .env("GRANIMPACT_CACHE", dir.join("cache"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out));
+    // The same scene, its bed named by file (relative to the scene file).
+    let mut table: toml::Table = toml::from_str(&std::fs::read_to_string(&scene).unwrap()).unwrap();
+    let bed = table["bed"].as_table_mut().unwrap();
+    for generator_field in ["grains", "width", "seed", "placement", "sizes"] {
+        bed.remove(generator_field);
+    }
+    bed.insert("file".into(), "bed.data".into());
+    let from_file = dir.join("from_file.toml");
+    std::fs::write(&from_file, toml::to_string(&table).unwrap()).unwrap();
+    let out = bin()
+        .args([
+            "impact",
+            "--scene",
+            from_file.to_str().unwrap(),
+            "--out",
+            dir.join("out").to_str().unwrap(),
+        ])
+        .env("GRANIMPACT_CACHE", dir.join("cache"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out));
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("out/summary.json")).unwrap()).unwrap();
+    let bed = &summary["scene"]["bed"];
+    assert_eq!(bed["grains"], 300);
+    assert_eq!(bed["width"], 20.0);
+    assert!(
+        bed["file_fnv"].as_str().is_some_and(|s| s.len() == 16),
+        "{bed}"
+    );
+    // `bed --from` prints the metrics of the file's bed.
+    let out = bin()
+        .args([
+            "bed",
+            "--scene",
+            scene.to_str().unwrap(),
+            "--from",
+            data.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out));
+    assert!(
+        text(&out).contains("300 grains; packing fraction"),
+        "{}",
+        text(&out)
+    );
+    // A bad file: one line naming what is wrong.
+    let good = std::fs::read_to_string(&data).unwrap();
+    let atoms = good.find("Atoms").unwrap();
+    let line_start = atoms + good[atoms..].find("\n1 ").unwrap() + 1;
+    let line_end = line_start + good[line_start..].find('\n').unwrap();
+    let mut w: Vec<String> = good[line_start..line_end]
+        .split_whitespace()
+        .map(String::from)
+        .collect();
+    w[4] = "-3.0".into(); // x outside [0, 20]
+    let bad = format!(
+        "{}{}{}",
+        &good[..line_start],
+        w.join(" "),
+        &good[line_end..]
+    );
+    std::fs::write(&data, bad).unwrap();
+    let out = bin()
+        .args([
+            "impact",
+            "--scene",
+            from_file.to_str().unwrap(),
+            "--out",
+            dir.join("bad").to_str().unwrap(),
+        ])
+        .env("GRANIMPACT_CACHE", dir.join("cache"))
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let t = text(&out);
+    assert!(t.contains("outside the box"), "{t}");
+    assert_eq!(
+        t.trim()
+            .lines()
+            .filter(|l| l.starts_with("granimpact:"))
+            .count(),
+        1,
+        "{t}"
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
