@@ -123,9 +123,9 @@ pub fn report(rounds: &[Vec<Measurement>], threads: usize) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "| law | what | ns / particle-step (median) | pair pass ns / particle-step | ratio to present (median of rounds) | F_max raw |"
+        "| law | what | ns / particle-step (median) | pair pass ns / particle-step | ratio to present (median of rounds) | steps | largest F in the run |"
     );
-    let _ = writeln!(s, "|---|---|---:|---:|---:|---:|");
+    let _ = writeln!(s, "|---|---|---:|---:|---:|---:|---:|");
     for (k, name) in LAWS.iter().enumerate() {
         let ns: Vec<f64> = rounds
             .iter()
@@ -135,22 +135,27 @@ pub fn report(rounds: &[Vec<Measurement>], threads: usize) -> String {
             .iter()
             .map(|r| r[k].ns_per_particle_step(r[k].pair))
             .collect();
-        let ratio: Vec<f64> = rounds.iter().map(|r| r[k].wall / r[0].wall).collect();
+        // Per particle-step: a run may stop before the step cap.
+        let ratio: Vec<f64> = rounds
+            .iter()
+            .map(|r| r[k].ns_per_particle_step(r[k].wall) / r[0].ns_per_particle_step(r[0].wall))
+            .collect();
         let f = rounds[0][k]
             .f_max_raw
             .map_or("n/a".into(), |f| format!("{f:.4e}"));
         let _ = writeln!(
             s,
-            "| `{name}` | {} | {:.1} | {:.1} | {:.3} | {f} |",
+            "| `{name}` | {} | {:.1} | {:.1} | {:.3} | {} | {f} |",
             describe(name),
             median(ns),
             median(pair),
-            median(ratio)
+            median(ratio),
+            rounds[0][k].steps
         );
     }
     let _ = writeln!(
         s,
-        "\n{} rounds at {threads} thread(s); {} bodies, {} steps from launch each.",
+        "\n{} rounds at {threads} thread(s); {} bodies, at most {} steps from launch (a run ends earlier if its stop rule says so). The largest force is the raw maximum within the run, not the early-stage peak of a full impact.",
         rounds.len(),
         rounds[0][0].bodies,
         rounds[0][0].steps
