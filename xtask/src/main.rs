@@ -3,6 +3,9 @@
 //! `cargo xtask lammps-laws` runs each row of the LAMMPS table of
 //! `contact_laws::lammps` in LAMMPS itself (needs `lmp`; see [`lammps_laws`]).
 //!
+//! `cargo xtask beds [--quick] [--only NAME,…] [--compare-derived] [--no-write]`
+//! makes every figure's bed with its cost and metrics (see [`beds`]).
+//!
 //! `cargo xtask bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write]`
 //! runs the standard benchmark scenes, each in a fresh process (so peak
 //! memory is per scene), at each thread count, and prints ns per
@@ -26,6 +29,7 @@
 //! [`lammps`]. `--laws [--repeats R]` runs scene (c) under each contact law
 //! instead (see [`laws`]).
 
+mod beds;
 mod lammps;
 mod lammps_laws;
 mod laws;
@@ -106,6 +110,17 @@ fn main() -> ExitCode {
         Some("bench") => bench(&args[1..]),
         Some("bench-one") => bench_one(&args[1..]),
         Some("lammps-laws") => lammps_laws::check().map(|r| println!("{r}")),
+        Some("beds") => beds_command(&args[1..]),
+        Some("beds-one") => {
+            let quick = args.iter().any(|a| a == "--quick");
+            match args.get(1) {
+                Some(name) => beds::make_one(name, quick).and_then(|r| {
+                    println!("{}", serde_json::to_string(&r).map_err(|e| e.to_string())?);
+                    Ok(())
+                }),
+                None => Err("beds-one needs a bed name".into()),
+            }
+        }
         _ => Err(
             "usage: cargo xtask bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write] [--laws [--repeats R]]".into(),
         ),
@@ -292,6 +307,60 @@ fn bench(args: &[String]) -> Result<(), String> {
     Ok(())
 }
 
+/// `cargo xtask beds`.
+fn beds_command(args: &[String]) -> Result<(), String> {
+    let quick = args.iter().any(|a| a == "--quick");
+    let write = !args.iter().any(|a| a == "--no-write") && !quick;
+    let only: Option<Vec<String>> = args
+        .iter()
+        .position(|a| a == "--only")
+        .map(|k| {
+            args.get(k + 1)
+                .map(|v| v.split(',').map(String::from).collect())
+                .ok_or_else(|| "`--only` needs a list of bed names".to_string())
+        })
+        .transpose()?;
+    for a in args {
+        if a.starts_with("--")
+            && !["--quick", "--no-write", "--only", "--compare-derived"].contains(&a.as_str())
+        {
+            return Err(format!("unknown option {a:?}"));
+        }
+    }
+    let mut report = String::new();
+    let _ = std::fmt::Write::write_fmt(
+        &mut report,
+        format_args!(
+            "- **Date:** {}\n- **Machine:** {}\n- **Command:** `cargo xtask beds {}`\n- Each bed made in a fresh process at 2 threads; `(cached)`: read from the cache, its cost is the steps recorded when it was made.\n\n",
+            date(),
+            machine(),
+            args.join(" ")
+        ),
+    );
+    if args.iter().any(|a| a == "--compare-derived") {
+        report.push_str(&beds::compare_derived(quick)?);
+        println!("{report}");
+        if write {
+            write_section(
+                Path::new("BENCHMARKS.md"),
+                "beds: derived against direct",
+                &report,
+            )?;
+        }
+        return Ok(());
+    }
+    report.push_str(&beds::make_all(quick, only.as_deref())?);
+    println!("{report}");
+    if write {
+        let key = match &only {
+            Some(o) => format!("beds: {}", o.join(",")),
+            None => "beds".to_string(),
+        };
+        write_section(Path::new("BENCHMARKS.md"), &key, &report)?;
+    }
+    Ok(())
+}
+
 /// `--laws`: scene (c) under each law, alternating, `--repeats` rounds,
 /// at the first thread count given.
 fn bench_laws(o: &Options) -> Result<(), String> {
@@ -462,6 +531,8 @@ fn bench_one(args: &[String]) -> Result<(), String> {
     }
     let mut m = if let Some(n) = name.strip_prefix("lattice:") {
         scenes::run_lattice(n.parse().map_err(|_| "bad lattice size")?, threads)?
+    } else if let Some(n) = name.strip_prefix("lattice-table:") {
+        scenes::run_lattice_as(n.parse().map_err(|_| "bad lattice size")?, threads, true)?
     } else if let Some(law) = name.strip_prefix("law:") {
         laws::run(law, threads, quick)?
     } else {

@@ -226,8 +226,14 @@ pub fn scaling_steps(n: usize) -> u64 {
 /// A lattice, not a settled bed: a million-grain bed cannot be settled on
 /// this machine, and the cost per contact is what is being compared.
 pub fn run_lattice(n: usize, threads: usize) -> Result<Measurement, String> {
-    use contact_laws::{Contact, CundallStrack, Hertzian, Viscous};
-    use dem_core::{Config, Domain, Particles, Simulation};
+    run_lattice_as(n, threads, false)
+}
+
+/// [`run_lattice`], with the law inside a uniform two-kind
+/// [`contact_laws::PairTable`] when `table` (what impacts run: it measures
+/// the cost of the kind lookup).
+pub fn run_lattice_as(n: usize, threads: usize, table: bool) -> Result<Measurement, String> {
+    use contact_laws::{Contact, CundallStrack, Hertzian, PairTable, Viscous};
     let law = BedSpec::paper_3d(1000).law;
     let contact = Contact::new(
         Hertzian {
@@ -242,6 +248,27 @@ pub fn run_lattice(n: usize, threads: usize) -> Result<Measurement, String> {
             gamma_t: law.gamma_t,
         },
     );
+    if table {
+        lattice_with(
+            n,
+            threads,
+            PairTable::<_, 2>::uniform(contact),
+            &law,
+            "kind table",
+        )
+    } else {
+        lattice_with(n, threads, contact, &law, "plain")
+    }
+}
+
+fn lattice_with<L: contact_laws::ContactLaw<Dim3>>(
+    n: usize,
+    threads: usize,
+    contact: L,
+    law: &LawSpec,
+    how: &str,
+) -> Result<Measurement, String> {
+    use dem_core::{Config, Domain, Particles, Simulation};
     // per_row² × rows ≈ n with rows ≈ per_row / 2.
     let per_row = ((2 * n) as f64).cbrt().round() as usize;
     let rows = (n as f64 / (per_row * per_row) as f64).round().max(1.0) as usize;
@@ -276,7 +303,7 @@ pub fn run_lattice(n: usize, threads: usize) -> Result<Measurement, String> {
         true,
     )
     .map_err(|e| e.to_string())?;
-    let t_c = bed_prep::contact_time::<Dim3>(&law, 1.0, mass, 1.0);
+    let t_c = bed_prep::contact_time::<Dim3>(law, 1.0, mass, 1.0);
     let dt = t_c / 50.0;
     let cfg = Config::<Dim3>::new(dt)
         .with_gravity(contact_laws::Vec3::new(0.0, 0.0, -1.0))
@@ -290,7 +317,7 @@ pub fn run_lattice(n: usize, threads: usize) -> Result<Measurement, String> {
     let wall = start.elapsed().as_secs_f64();
     let e = sim.stats();
     Ok(Measurement::new(
-        format!("3D cubic lattice, {bodies} spheres, Hertz μ = 0.5"),
+        format!("3D cubic lattice, {bodies} spheres, Hertz μ = 0.5 ({how})"),
         threads,
         bodies,
         wall,

@@ -35,7 +35,7 @@ pub use file::{FORMAT_VERSION, Metadata};
 pub use from_file::read_lammps_bed;
 pub use metrics::{BedMetrics, StressSample};
 pub use settle::{Phase, Progress, contact_time, settle};
-pub use spec::{BedSpec, Placement, Protocol, Sides, SizeDistribution};
+pub use spec::{BedSpec, Placement, Preparation, Protocol, Sides, SizeDistribution};
 
 /// A settled bed: its spec, the grains, the container and the metrics.
 #[derive(Clone, Debug)]

@@ -100,6 +100,36 @@ fn settle_with<S: Space>(
             "absent for a generated bed (read file beds with `bed_prep::from_file`)",
         ));
     }
+    if spec.protocol.prepare == crate::spec::Preparation::Frictionless && spec.law.needs_spin() {
+        // Settle without friction, then verify under the bed's own law.
+        let smooth = BedSpec {
+            law: LawSpec {
+                mu: 0.0,
+                rolling: None,
+                ..spec.law
+            },
+            protocol: crate::spec::Protocol {
+                prepare: crate::spec::Preparation::Direct,
+                ..spec.protocol.clone()
+            },
+            ..spec.clone()
+        };
+        let made = settle_with::<S>(&smooth, parallelism, progress)?;
+        let before = made.metrics.steps;
+        let mut bed = finish_with::<S>(
+            spec,
+            Start::Given {
+                particles: made.particles,
+                domain: made.domain,
+                max_overlap: 1.0,
+                relax: true,
+            },
+            parallelism,
+            progress,
+        )?;
+        bed.metrics.steps += before;
+        return Ok(bed);
+    }
     let particles = initial_grains::<S>(spec)?;
     let domain = container::<S>(spec)?;
     finish_with::<S>(
@@ -137,12 +167,19 @@ pub(crate) fn finish_with<S: Space>(
     parallelism: Parallelism,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<Bed<S>, BedError> {
-    spec.law.visit::<S, _>(Settler {
-        spec,
-        start,
-        parallelism,
-        progress,
-    })?
+    // Through the same two-kind table the impacts use (every entry the grain
+    // law here): one set of engine instances serves both, so each law is
+    // compiled once, not twice; the lookup costs nothing measurable
+    // (BENCHMARKS.md, "kind table").
+    spec.law.visit_table::<S, _>(
+        &spec.law,
+        Settler {
+            spec,
+            start,
+            parallelism,
+            progress,
+        },
+    )?
 }
 
 struct Settler<'a, S: Space, F> {
@@ -355,19 +392,32 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
         sim.set_gravity(down::<S>(spec.gravity))?;
     }
 
-    // 4. Release the drag.
+    // 4. Release the drag, halving it every 2 t_g; once the bed meets the
+    // static criterion (thresholds × 1) under the drag left, the drag force
+    // m γ v is below the criterion's own bound and switching it off changes
+    // nothing the verify phase would not see: the release ends there.
     let g = spec.gravity;
     let halving = (2.0 * t_g(g) / dt).ceil() as u64;
     let mut current = p.drag / t_g(g);
     while current > 1e-3 * p.drag / t_g(g) && run.steps < run.budget {
         current *= 0.5;
         sim.set_drag(current)?;
-        run.advance(&mut sim, Phase::Release, halving, g, |_| false)?;
+        let still = run.advance(&mut sim, Phase::Release, halving, g, |s| {
+            s.step_count().is_multiple_of(50) && holds(s, g, 1.0)
+        })?;
+        if still {
+            break;
+        }
     }
     sim.set_drag(0.0)?;
 
-    // 5. Verify the static criterion without drag.
-    let check = |s: &Simulation<S, L>| holds(s, g, 1.0);
+    // 5. Verify the static criterion without drag, at `verify_checks`
+    // consecutive checks 50 steps apart.
+    let mut streak = 0u32;
+    let mut check = |s: &Simulation<S, L>| {
+        streak = if holds(s, g, 1.0) { streak + 1 } else { 0 };
+        streak >= p.verify_checks
+    };
     let done = check(&sim)
         || run.advance(&mut sim, Phase::Verify, u64::MAX, g, |s| {
             s.step_count().is_multiple_of(50) && check(s)

@@ -84,8 +84,12 @@ pub enum Placement {
 ///    linearly to `gravity` over `ramp_time` `t_g`, drag still on (a sudden
 ///    change releases stored elastic energy and can fluidise the bed);
 /// 4. *release*: the drag halves every 2 `t_g` down to 1/1000 and is then
-///    switched off;
-/// 5. *verify*: no drag; every 50 steps the static criterion is checked —
+///    switched off — or as soon as the static criterion holds under the
+///    drag left (the drag force is then below the criterion's bound);
+/// 5. *verify*: no drag; every 50 steps the static criterion is checked,
+///    and it must hold at `verify_checks` consecutive checks (a bed that
+///    passes once, by a margin of zero, as the 100,000-sphere bed of the
+///    fourth session did, is not taken) —
 ///    kinetic energy per grain < `kinetic_threshold` · m̄ g d̄, largest speed
 ///    of the load-bearing grains (touching at least D bodies)
 ///    < `speed_threshold` · sqrt(g d̄), largest speed of the rattlers (fewer
@@ -106,6 +110,16 @@ pub enum Placement {
 /// overlaps (ρ_g g h/E*)^(2/3) d̄ ≈ 2e-3 to 2e-2 d̄ at depths h of 1 to
 /// 20 d̄; faster impacts peak sooner. The kinetic criterion still counts
 /// every grain.
+///
+/// **Preparation** (`prepare`). `direct`: the phases above under the bed's
+/// own law. `frictionless`: the phases above with friction (and rolling
+/// resistance) off — no tangential springs to ring, no spin, about half the
+/// cost of a frictional step — then the bed's law switched on and the
+/// static criterion verified under it. A static frictionless packing stays
+/// static under friction: the tangential springs start at zero and only a
+/// slip would load them. It is a different packing, though (denser, more
+/// contacts): the cache key holds the choice, and `xtask beds` measures
+/// what it changes in an impact.
 ///
 /// If `max_steps` run out first, preparation fails with the numbers reached.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -132,6 +146,22 @@ pub struct Protocol {
     pub force_threshold: f64,
     /// Step budget (≥ 1).
     pub max_steps: u64,
+    /// Consecutive checks (50 steps apart) the static criterion must hold
+    /// at in the verify phase (≥ 1).
+    pub verify_checks: u32,
+    /// How the packing is made (see the type's docs).
+    pub prepare: Preparation,
+}
+
+/// How a frictional bed's packing is made (see [`Protocol`]).
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Preparation {
+    /// Settled under the bed's own law.
+    #[default]
+    Direct,
+    /// Settled without friction, then the bed's law switched on.
+    Frictionless,
 }
 
 impl Default for Protocol {
@@ -147,6 +177,8 @@ impl Default for Protocol {
             rattler_speed_threshold: 1e-2,
             force_threshold: 1e-3,
             max_steps: 10_000_000,
+            verify_checks: 3,
+            prepare: Preparation::Direct,
         }
     }
 }
@@ -468,6 +500,9 @@ impl BedSpec {
             ));
         }
         positive("protocol.force_threshold", p.force_threshold)?;
+        if p.verify_checks == 0 {
+            return Err(invalid("protocol.verify_checks", 0, ">= 1"));
+        }
         if p.max_steps == 0 {
             return Err(invalid("protocol.max_steps", 0, ">= 1"));
         }

@@ -207,3 +207,52 @@ fn random_placement_settles_too() {
     check_static(&bed.metrics, &spec);
     assert_eq!(bed.particles.len(), 200);
 }
+
+#[test]
+fn a_frictionless_prepared_bed_is_static_under_friction_and_denser() {
+    // Protocol::prepare = frictionless: settled with μ = 0, then the μ = 0.5
+    // law switched on and verified. It must meet the same static criterion
+    // under friction, and be the denser, more coordinated packing that
+    // frictionless settling makes (the physics of the bands above).
+    let direct = BedSpec {
+        seed: 2,
+        width: 8.0,
+        depth: 8.0,
+        ..BedSpec::paper_3d(500)
+    };
+    let derived = BedSpec {
+        protocol: bed_prep::Protocol {
+            prepare: bed_prep::Preparation::Frictionless,
+            ..direct.protocol.clone()
+        },
+        ..direct.clone()
+    };
+    assert_ne!(bed_prep::cache_key(&direct), bed_prep::cache_key(&derived));
+    let a: Bed<Dim3> = settle(&direct, Parallelism::Threads(2), |_| {}).unwrap();
+    let b: Bed<Dim3> = settle(&derived, Parallelism::Threads(2), |_| {}).unwrap();
+    check_static(&b.metrics, &derived);
+    assert_eq!(b.spec.law.mu, 0.5, "the bed carries the frictional law");
+    eprintln!(
+        "direct: φ {:.4} Z {:.3} in {} steps; frictionless-prepared: φ {:.4} Z {:.3} in {} steps",
+        a.metrics.packing_fraction,
+        a.metrics.coordination,
+        a.metrics.steps,
+        b.metrics.packing_fraction,
+        b.metrics.coordination,
+        b.metrics.steps
+    );
+    assert!(b.metrics.packing_fraction > a.metrics.packing_fraction);
+    assert!(b.metrics.coordination > a.metrics.coordination);
+}
+
+#[test]
+fn the_verify_phase_needs_its_consecutive_checks() {
+    let mut spec = BedSpec::paper_2d(100);
+    spec.protocol.verify_checks = 0;
+    assert!(
+        spec.validate()
+            .unwrap_err()
+            .to_string()
+            .contains("protocol.verify_checks")
+    );
+}

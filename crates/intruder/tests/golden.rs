@@ -35,7 +35,7 @@ fn digest(rec: &ImpactRecord) -> u64 {
 }
 
 /// The committed digest of the scene below (see the module docs).
-const GOLDEN: u64 = 0x11f9cfb4da857172;
+const GOLDEN: u64 = 0xa97cc9d1299553b3;
 
 #[test]
 fn force_history_is_bitwise_identical_at_1_2_and_8_threads() {

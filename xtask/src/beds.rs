@@ -1,0 +1,281 @@
+//! `cargo xtask beds`: every figure's bed, made (or read from the cache)
+//! with its cost and metrics recorded in `BENCHMARKS.md`; and
+//! `cargo xtask beds --compare-derived`: impacts on a frictionless-prepared
+//! bed against impacts on a directly settled one.
+//!
+//! The beds (issue 13):
+//! - 2D, 10,000 disks (the paper's Fig. 3a bed): μ ∈ {0, 0.1, 0.5, 1} at
+//!   α = 1 and α ∈ {1.5, 2} at μ = 0, restitution 0.5 for two small
+//!   grains at relative speed 1 (`LawSpec::from_restitution`);
+//! - 3D, 20,000 spheres (α = 1.5, μ = 0.5): directly settled and
+//!   frictionless-prepared (`Protocol::prepare`);
+//! - 3D, 100,000 spheres (α = 1.5, μ = 0.5), frictionless-prepared.
+//!
+//! Each bed is made in a fresh process (`beds-one`), so its wall time is its
+//! own; a bed already in the cache is reported as cached with the cost
+//! recorded in its metrics (steps), not timed again.
+
+use std::fmt::Write as _;
+use std::process::Command;
+
+use bed_prep::{BedCache, BedSpec, Preparation};
+use contact_laws::{Dim2, Dim3, LawSpec, Space};
+use dem_core::Parallelism;
+use serde::{Deserialize, Serialize};
+
+/// One bed of the set.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct BedRow {
+    name: String,
+    grains: usize,
+    cached: bool,
+    wall: f64,
+    steps: u64,
+    packing_fraction: f64,
+    coordination: f64,
+    rattler_fraction: f64,
+    kinetic_per_grain: f64,
+    max_speed: f64,
+    force_residual: f64,
+    prestress: f64,
+    key: String,
+}
+
+/// The names of the beds, in order.
+pub fn names(quick: bool) -> Vec<String> {
+    let mut v: Vec<String> = [
+        (0.0, 1.0),
+        (0.1, 1.0),
+        (0.5, 1.0),
+        (1.0, 1.0),
+        (0.0, 1.5),
+        (0.0, 2.0),
+    ]
+    .iter()
+    .map(|(mu, a)| format!("2d:mu={mu}:alpha={a}"))
+    .collect();
+    v.push("3d20k:direct".into());
+    v.push("3d20k:frictionless".into());
+    if !quick {
+        v.push("3d100k:frictionless".into());
+    }
+    v
+}
+
+/// The spec of bed `name` (`quick`: a few hundred grains).
+pub fn spec(name: &str, quick: bool) -> Result<BedSpec, String> {
+    let parts: Vec<&str> = name.split(':').collect();
+    match parts.as_slice() {
+        ["2d", mu, alpha] => {
+            let mu: f64 = mu.trim_start_matches("mu=").parse().map_err(|_| "bad mu")?;
+            let alpha: f64 = alpha
+                .trim_start_matches("alpha=")
+                .parse()
+                .map_err(|_| "bad alpha")?;
+            let n = if quick { 400 } else { 10_000 };
+            let mut s = BedSpec::paper_2d(n);
+            let m = <Dim2 as Space>::ball_measure(1.0);
+            s.law = LawSpec::from_restitution::<Dim2>(785.0, alpha, 0.5, mu, 1.0, 0.5 * m, 1.0)
+                .map_err(|e| e.to_string())?;
+            Ok(s)
+        }
+        [size, how] => {
+            let n = match (*size, quick) {
+                (_, true) => 1_500,
+                ("3d20k", false) => 20_000,
+                ("3d100k", false) => 100_000,
+                _ => return Err(format!("unknown bed {name:?}")),
+            };
+            let mut s = BedSpec::paper_3d(n);
+            s.protocol.prepare = match *how {
+                "direct" => Preparation::Direct,
+                "frictionless" => Preparation::Frictionless,
+                _ => return Err(format!("unknown preparation in {name:?}")),
+            };
+            Ok(s)
+        }
+        _ => Err(format!("unknown bed {name:?}")),
+    }
+}
+
+/// Makes bed `name` in this process (the `beds-one` child).
+pub fn make_one(name: &str, quick: bool) -> Result<BedRow, String> {
+    let spec = spec(name, quick)?;
+    let cache = BedCache::default_location();
+    let start = std::time::Instant::now();
+    let par = Parallelism::Threads(2);
+    let progress = |p: &bed_prep::Progress| {
+        if p.step.is_multiple_of(20_000) {
+            eprintln!(
+                "  {name}: {:?} step {} kinetic {:.2e}",
+                p.phase, p.step, p.kinetic
+            );
+        }
+    };
+    let (metrics, cached, grains) = if spec.dimension == 2 {
+        let (b, o) = cache
+            .get_or_make::<Dim2>(&spec, par, progress)
+            .map_err(|e| e.to_string())?;
+        (b.metrics, o.cached(), b.particles.len())
+    } else {
+        let (b, o) = cache
+            .get_or_make::<Dim3>(&spec, par, progress)
+            .map_err(|e| e.to_string())?;
+        (b.metrics, o.cached(), b.particles.len())
+    };
+    Ok(BedRow {
+        name: name.to_string(),
+        grains,
+        cached,
+        wall: start.elapsed().as_secs_f64(),
+        steps: metrics.steps,
+        packing_fraction: metrics.packing_fraction,
+        coordination: metrics.coordination,
+        rattler_fraction: metrics.rattler_fraction,
+        kinetic_per_grain: metrics.kinetic_per_grain,
+        max_speed: metrics.max_speed,
+        force_residual: metrics.force_residual,
+        prestress: metrics.prestress,
+        key: bed_prep::cache_key(&spec),
+    })
+}
+
+fn make_in_child(name: &str, quick: bool) -> Result<BedRow, String> {
+    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
+    let mut cmd = Command::new(exe);
+    cmd.arg("beds-one").arg(name);
+    if quick {
+        cmd.arg("--quick");
+    }
+    let out = cmd
+        .stderr(std::process::Stdio::inherit())
+        .output()
+        .map_err(|e| e.to_string())?;
+    if !out.status.success() {
+        return Err(format!("bed {name} failed"));
+    }
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let line = stdout.lines().last().ok_or("beds-one printed nothing")?;
+    serde_json::from_str(line).map_err(|e| format!("beds-one output {line:?}: {e}"))
+}
+
+/// Makes every bed and returns the report.
+pub fn make_all(quick: bool, only: Option<&[String]>) -> Result<String, String> {
+    let mut rows = Vec::new();
+    for name in names(quick) {
+        if only.is_some_and(|o| !o.contains(&name)) {
+            continue;
+        }
+        eprintln!("beds: {name}…");
+        let r = make_in_child(&name, quick)?;
+        eprintln!(
+            "  {} in {:.1} s, {} steps",
+            if r.cached { "cached" } else { "made" },
+            r.wall,
+            r.steps
+        );
+        rows.push(r);
+    }
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "| bed | grains | made in (wall, 2 threads) | steps | φ | Z | rattlers | kinetic / grain (m g d) | max speed (sqrt(g d)) | force residual | prestress | cache key |"
+    );
+    let _ = writeln!(
+        s,
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
+    );
+    for r in &rows {
+        let _ = writeln!(
+            s,
+            "| `{}` | {} | {} | {} | {:.4} | {:.3} | {:.3} | {:.2e} | {:.2e} | {:.2e} | {:.2e} | `{}` |",
+            r.name,
+            r.grains,
+            if r.cached {
+                "(cached)".to_string()
+            } else {
+                format!("{:.0} s", r.wall)
+            },
+            r.steps,
+            r.packing_fraction,
+            r.coordination,
+            r.rattler_fraction,
+            r.kinetic_per_grain,
+            r.max_speed,
+            r.force_residual,
+            r.prestress,
+            r.key
+        );
+    }
+    Ok(s)
+}
+
+/// Impacts on the 20k direct and frictionless-prepared beds: D = 10,
+/// v0/v_b = 0.1, three lateral positions each; F_max and t_max (raw) with
+/// their means and position-to-position scatter.
+pub fn compare_derived(quick: bool) -> Result<String, String> {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "| bed | position (x, y) | F_max raw | t_max raw | steps |\n|---|---|---:|---:|---:|"
+    );
+    let mut summary = Vec::new();
+    for name in ["3d20k:direct", "3d20k:frictionless"] {
+        let spec = spec(name, quick)?;
+        let cache = BedCache::default_location();
+        let par = Parallelism::Threads(2);
+        let (bed, _) = cache
+            .get_or_make::<Dim3>(&spec, par, |_| {})
+            .map_err(|e| e.to_string())?;
+        let mut f = Vec::new();
+        let mut t = Vec::new();
+        for pos in [[0.3, 0.3], [0.5, 0.5], [0.7, 0.6]] {
+            let mut scene = intruder::ImpactSpec::paper_fig3a(10, 0.1);
+            scene.bed = spec.clone();
+            scene.intruder.diameter = if quick { 4.0 } else { 10.0 };
+            scene.intruder.lateral = pos.to_vec();
+            scene.intruder.speed = 0.1 * scene.vb();
+            let rec = intruder::run_impact::<Dim3>(&scene, &bed, par).map_err(|e| e.to_string())?;
+            let p = rec.peak.ok_or("no contact")?;
+            let _ = writeln!(
+                s,
+                "| `{name}` | {pos:?} | {:.5e} | {:.5e} | {} |",
+                p.f_max_raw,
+                p.t_max_raw,
+                rec.samples.len()
+            );
+            f.push(p.f_max_raw);
+            t.push(p.t_max_raw);
+        }
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        let sd = |v: &[f64]| {
+            let m = mean(v);
+            (v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (v.len() - 1) as f64).sqrt()
+        };
+        summary.push((name, mean(&f), sd(&f), mean(&t), sd(&t)));
+    }
+    let _ = writeln!(
+        s,
+        "\n| bed | mean F_max | position scatter (sd) | mean t_max | position scatter (sd) |\n|---|---:|---:|---:|---:|"
+    );
+    for (name, fm, fs, tm, ts) in &summary {
+        let _ = writeln!(
+            s,
+            "| `{name}` | {fm:.5e} | {fs:.2e} | {tm:.4e} | {ts:.2e} |"
+        );
+    }
+    let (a, b) = (&summary[0], &summary[1]);
+    let _ = writeln!(
+        s,
+        "\nDifference of the means (frictionless-prepared − direct): F_max {:+.2e} ({:+.1} %), against position scatters {:.2e} and {:.2e}; t_max {:+.2e} ({:+.1} %), against {:.2e} and {:.2e}.",
+        b.1 - a.1,
+        100.0 * (b.1 / a.1 - 1.0),
+        a.2,
+        b.2,
+        b.3 - a.3,
+        100.0 * (b.3 / a.3 - 1.0),
+        a.4,
+        b.4
+    );
+    Ok(s)
+}
