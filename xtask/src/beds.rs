@@ -9,7 +9,8 @@
 //!   grains at relative speed 1 (`LawSpec::from_restitution`);
 //! - 3D, 20,000 spheres (α = 1.5, μ = 0.5): directly settled and
 //!   frictionless-prepared (`Protocol::prepare`);
-//! - 3D, 100,000 spheres (α = 1.5, μ = 0.5), frictionless-prepared.
+//! - 3D, 100,000 spheres (α = 1.5, μ = 0.5), directly settled (the
+//!   frictionless preparation takes more steps: see `--compare-derived`).
 //!
 //! Each bed is made in a fresh process (`beds-one`), so its wall time is its
 //! own; a bed already in the cache is reported as cached with the cost
@@ -57,7 +58,7 @@ pub fn names(quick: bool) -> Vec<String> {
     v.push("3d20k:direct".into());
     v.push("3d20k:frictionless".into());
     if !quick {
-        v.push("3d100k:frictionless".into());
+        v.push("3d100k:direct".into());
     }
     v
 }
