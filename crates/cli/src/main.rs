@@ -5,7 +5,6 @@
 mod fuzz;
 mod output;
 mod scene_file;
-mod suggest;
 mod sweep;
 
 use std::path::{Path, PathBuf};
@@ -213,17 +212,43 @@ fn run_with(
     par: Parallelism,
     snaps: Option<intruder::Snapshots<'_>>,
 ) -> Result<ImpactRecord, intruder::ImpactError> {
-    // A file bed's spec has the file's count, box and checksum filled in:
-    // the scene takes it, so outputs name the exact bed.
-    let mut spec = spec.clone();
-    if spec.bed.dimension == 2 {
-        let bed = bed_for::<Dim2>(&spec, par)?;
-        spec.bed = bed.spec.clone();
-        intruder::run_impact_with(&spec, &bed, par, snaps)
+    announce_bed(spec);
+    intruder::experiment::run_scene_with(
+        spec,
+        &BedCache::default_location(),
+        par,
+        snaps,
+        progress_line,
+    )
+}
+
+/// Says, before a run, that its bed will be read from a file, made, or
+/// remade (a cached one is read silently).
+fn announce_bed(scene: &ImpactSpec) {
+    let spec = &scene.bed;
+    let cache = BedCache::default_location();
+    if let Some(file) = &spec.file {
+        eprintln!("reading the bed from {file}…");
+        return;
+    }
+    let path = cache.path(spec);
+    let get = if spec.dimension == 2 {
+        cache.get::<Dim2>(spec).map(|_| ())
     } else {
-        let bed = bed_for::<Dim3>(&spec, par)?;
-        spec.bed = bed.spec.clone();
-        intruder::run_impact_with(&spec, &bed, par, snaps)
+        cache.get::<Dim3>(spec).map(|_| ())
+    };
+    if !path.exists() {
+        eprintln!(
+            "making the bed ({} grains; cached at {} for next time)…",
+            spec.grains,
+            path.display()
+        );
+    } else if let Err(bed_prep::BedError::File { reason, .. }) = get {
+        eprintln!(
+            "the cached bed {} cannot be used ({reason}): moving it aside to {}.bad and making the bed again…",
+            path.display(),
+            path.display()
+        );
     }
 }
 
@@ -331,7 +356,7 @@ fn run(cli: Cli) -> Result<(), String> {
             });
             match run_with(&spec, par, snaps) {
                 Ok(rec) => {
-                    output::print_summary(&rec, rec.wall_seconds);
+                    output::print_summary(&rec);
                     output::write_impact(&rec, &out)?;
                     Ok(())
                 }

@@ -30,7 +30,7 @@ pub(crate) fn hint(message: &str) -> String {
     let Some((wrong, expected)) = names.split_first() else {
         return String::new();
     };
-    crate::suggest::nearest(wrong, expected)
+    intruder::suggest::nearest(wrong, expected)
         .map(|n| format!(" (did you mean `{n}`?)"))
         .unwrap_or_default()
 }

@@ -49,7 +49,9 @@ use dem_core::Parallelism;
 use intruder::ImpactSpec;
 use serde::Deserialize;
 
-use crate::output::{CODE_VERSION, Summary, scene_hash, summary};
+use intruder::experiment::{RunStore, SpeedRange, Sweep, series_label};
+
+use crate::output::{CODE_VERSION, Summary, summary};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -80,17 +82,6 @@ struct SweepFile {
     #[serde(default)]
     vary: toml::Table,
 }
-
-fn or_one(v: &[f64], default: f64) -> Vec<f64> {
-    if v.is_empty() {
-        vec![default]
-    } else {
-        v.to_vec()
-    }
-}
-
-/// The most runs one sweep file may describe.
-const MAX_RUNS: usize = 100_000;
 
 /// Parses and expands a sweep file's text (for tests and fuzzing).
 #[cfg(test)]
@@ -152,194 +143,34 @@ fn base_scene(file: &SweepFile, text: &str, path: &Path) -> Result<ImpactSpec, S
     Ok(spec)
 }
 
-/// The scenes of a sweep file, in a fixed order.
+/// The scenes of a sweep file, in a fixed order (the library's [`Sweep`]).
 fn scenes(file: &SweepFile, base: &ImpactSpec) -> Result<Vec<ImpactSpec>, String> {
-    let base = base.clone();
-    let r = &file.speed_ratio;
-    if !(r.from > 0.0 && r.to > 0.0 && r.from.is_finite() && r.to.is_finite()) {
-        return Err("invalid `speed_ratio.from`/`to`: must be finite and > 0".into());
-    }
-    if r.count == 0 || r.count > 10_000 {
-        return Err(format!(
-            "invalid `speed_ratio.count` = {}: must be in 1..=10000",
-            r.count
-        ));
-    }
-    let ratios: Vec<f64> = (0..r.count)
-        .map(|k| {
-            if r.count == 1 {
-                r.from
-            } else {
-                r.from * (r.to / r.from).powf(k as f64 / (r.count - 1) as f64)
-            }
-        })
-        .collect();
-    // Count before building anything: a sweep file must not be able to ask
-    // for unbounded memory.
-    let mut total = r.count as u128;
-    for n in [
-        file.gravity.len(),
-        file.mu.len(),
-        file.alpha.len(),
-        file.intruder_density.len(),
-        file.positions.len(),
-    ] {
-        total *= n.max(1) as u128;
-    }
-    for v in file.vary.values() {
-        total *= v.as_array().map_or(1, |a| a.len().max(1)) as u128;
-    }
-    if total > MAX_RUNS as u128 {
-        return Err(format!(
-            "the sweep has {total} runs (speeds × every list): at most {MAX_RUNS}; split it into several sweeps"
-        ));
-    }
-    let variants = variants(&base, &file.vary)?;
-    let mut out = Vec::new();
-    for variant in &variants {
-        let base = variant;
-        for &g in &or_one(&file.gravity, base.bed.gravity) {
-            for &mu in &or_one(&file.mu, base.bed.law.mu) {
-                for &alpha in &or_one(&file.alpha, base.bed.law.alpha) {
-                    for &rho in &or_one(&file.intruder_density, base.intruder.density) {
-                        for &pos in &or_one(&file.positions, base.intruder.lateral_fraction(0)) {
-                            for &ratio in &ratios {
-                                let mut s = base.clone();
-                                s.bed.gravity = g;
-                                s.bed.law.mu = mu;
-                                s.bed.law.alpha = alpha;
-                                s.intruder.density = rho;
-                                // The position list sets the first axis;
-                                // the others stay (centred if absent).
-                                if s.intruder.lateral.is_empty() {
-                                    s.intruder.lateral = vec![0.5; s.bed.dimension as usize - 1];
-                                }
-                                s.intruder.lateral[0] = pos;
-                                s.intruder.speed = ratio * s.vb();
-                                s.validate().map_err(|e| {
-                                    format!(
-                                        "sweep point (v0/v_b = {ratio}, μ = {mu}, α = {alpha}): {e}"
-                                    )
-                                })?;
-                                out.push(s);
-                            }
-                        }
-                    }
-                }
-            }
-        }
-    }
-    Ok(out)
-}
-
-/// The base scene with every combination of the `[vary]` lists applied, in
-/// key order (the last key varies fastest).
-fn variants(base: &ImpactSpec, vary: &toml::Table) -> Result<Vec<ImpactSpec>, String> {
-    let json = serde_json::to_value(base).expect("a scene always encodes");
-    let mut scenes = vec![json];
-    for (path, values) in vary {
+    let mut vary = Vec::new();
+    for (path, values) in &file.vary {
         let list = values
             .as_array()
             .ok_or_else(|| format!("`vary.\"{path}\"`: must be a list of values"))?;
-        if list.is_empty() {
-            return Err(format!("`vary.\"{path}\"`: the list is empty"));
-        }
-        let mut next = Vec::with_capacity(scenes.len() * list.len());
-        for scene in &scenes {
-            for v in list {
-                let mut s = scene.clone();
-                let v = serde_json::to_value(v).map_err(|e| format!("`vary.\"{path}\"`: {e}"))?;
-                set_path(&mut s, path, v)?;
-                next.push(s);
-            }
-        }
-        scenes = next;
+        let list = list
+            .iter()
+            .map(|v| serde_json::to_value(v).map_err(|e| format!("`vary.\"{path}\"`: {e}")))
+            .collect::<Result<Vec<_>, _>>()?;
+        vary.push((path.clone(), list));
     }
-    scenes
-        .into_iter()
-        .map(|v| {
-            let spec: ImpactSpec = serde_json::from_value(v).map_err(|e| format!("[vary]: {e}"))?;
-            spec.validate().map_err(|e| format!("[vary]: {e}"))?;
-            Ok(spec)
-        })
-        .collect()
-}
-
-/// Sets the field at dotted `path` of a scene's JSON value; the field must
-/// exist (a typo is an error, with the nearest field name as a hint).
-fn set_path(
-    scene: &mut serde_json::Value,
-    path: &str,
-    value: serde_json::Value,
-) -> Result<(), String> {
-    let mut node = scene;
-    let mut walked = String::new();
-    for key in path.split('.') {
-        let obj = node
-            .as_object_mut()
-            .ok_or_else(|| format!("`vary.\"{path}\"`: `{walked}` has no fields"))?;
-        if !obj.contains_key(key) {
-            let names: Vec<&str> = obj.keys().map(String::as_str).collect();
-            let hint = crate::suggest::nearest(key, &names)
-                .map(|n| format!(" (did you mean `{n}`?)"))
-                .unwrap_or_default();
-            let at = if walked.is_empty() {
-                "the scene".to_string()
-            } else {
-                format!("`{walked}`")
-            };
-            return Err(format!(
-                "`vary.\"{path}\"`: {at} has no field `{key}`{hint}; fields: {}",
-                names.join(", ")
-            ));
-        }
-        if !walked.is_empty() {
-            walked.push('.');
-        }
-        walked.push_str(key);
-        node = obj.get_mut(key).expect("checked");
-    }
-    *node = value;
-    Ok(())
-}
-
-/// The fields of `scene` that differ from `base`, ignoring the speed and the
-/// lateral position: `path=value` joined by `;`, or `base` if none.
-pub fn series_label(base: &ImpactSpec, scene: &ImpactSpec) -> String {
-    fn walk(prefix: &str, a: &serde_json::Value, b: &serde_json::Value, out: &mut Vec<String>) {
-        match (a, b) {
-            (serde_json::Value::Object(x), serde_json::Value::Object(y)) => {
-                for (k, vb) in y {
-                    let p = if prefix.is_empty() {
-                        k.clone()
-                    } else {
-                        format!("{prefix}.{k}")
-                    };
-                    match x.get(k) {
-                        Some(va) => walk(&p, va, vb, out),
-                        None => out.push(format!("{p}={vb}")),
-                    }
-                }
-            }
-            _ if a != b => out.push(format!("{prefix}={b}")),
-            _ => {}
-        }
-    }
-    let strip = |s: &ImpactSpec| {
-        let mut s = s.clone();
-        s.intruder.speed = 1.0;
-        s.intruder.lateral.iter_mut().for_each(|x| *x = 0.5);
-        serde_json::to_value(s).expect("a scene always encodes")
+    let sweep = Sweep {
+        base: base.clone(),
+        speed_ratio: SpeedRange {
+            from: file.speed_ratio.from,
+            to: file.speed_ratio.to,
+            count: file.speed_ratio.count,
+        },
+        positions: file.positions.clone(),
+        mu: file.mu.clone(),
+        alpha: file.alpha.clone(),
+        intruder_density: file.intruder_density.clone(),
+        gravity: file.gravity.clone(),
+        vary,
     };
-    let mut out = Vec::new();
-    walk("", &strip(base), &strip(scene), &mut out);
-    if out.is_empty() {
-        "base".into()
-    } else {
-        // Commas would break the CSV; a field's JSON never needs one here
-        // except in lists, which are rare in a series key.
-        out.join(";").replace(',', " ")
-    }
+    sweep.scenes().map_err(|e| e.to_string())
 }
 
 fn parse_shard(shard: Option<&str>) -> Result<(usize, usize), String> {
@@ -379,6 +210,7 @@ pub fn run(
         return Err("invalid `--jobs` = 0: must be >= 1".into());
     }
     let runs = out.join("runs");
+    let store = RunStore::new(&runs);
     let mine: Vec<&ImpactSpec> = all
         .iter()
         .enumerate()
@@ -412,13 +244,8 @@ pub fn run(
                     match crate::run_one(s, Parallelism::Threads(threads)) {
                         Ok(rec) => {
                             let secs = t.elapsed().as_secs_f64();
-                            if let Some(sum) = summary(&rec, rec.wall_seconds) {
-                                let json =
-                                    serde_json::to_vec_pretty(&sum).expect("summaries encode");
-                                if let Err(e) = write_atomic(
-                                    &runs.join(format!("{}.json", sum.scene_hash)),
-                                    &json,
-                                ) {
+                            if let Some(sum) = summary(&rec) {
+                                if let Err(e) = store.save(&sum) {
                                     failures.lock().expect("lock").push(e.to_string());
                                 }
                             } else {
@@ -445,14 +272,9 @@ pub fn run(
                             // beside the finished ones, under a name that
                             // is never read as finished.
                             if let intruder::ImpactError::Unstable { partial, .. } = &e
-                                && let Some(sum) = summary(partial, partial.wall_seconds)
+                                && let Some(sum) = summary(partial)
                             {
-                                let json =
-                                    serde_json::to_vec_pretty(&sum).expect("summaries encode");
-                                let _ = write_atomic(
-                                    &runs.join(format!("{}.incomplete.json", sum.scene_hash)),
-                                    &json,
-                                );
+                                let _ = store.save(&sum);
                             }
                             failures
                                 .lock()
@@ -506,17 +328,9 @@ fn report_progress(tty: bool, done: usize, total: usize, elapsed: f64, last: &st
     }
 }
 
-/// A finished run of `spec`, if its file exists, parses, and matches the
-/// scene and code version.
+/// A finished run of `spec` from this code version, if stored.
 fn load_run(runs: &Path, spec: &ImpactSpec) -> Option<Summary> {
-    let hash = scene_hash(spec);
-    let bytes = std::fs::read(runs.join(format!("{hash}.json"))).ok()?;
-    let s: Summary = serde_json::from_slice(&bytes).ok()?;
-    (s.scene_hash == hash
-        && s.code_version == CODE_VERSION
-        && &s.scene == spec
-        && s.incomplete.is_none())
-    .then_some(s)
+    RunStore::new(runs).load(spec, CODE_VERSION)
 }
 
 const HEADER: &str = "series,scene_hash,code_version,seed,dimension,speed_ratio,v0,diameter,modulus,density,intruder_density,mu,alpha,gravity,weight,force_unit,time_unit,f_max_smooth,t_max_smooth,f_max_raw,t_max_raw,smoothing,window,stop,steps,dt";
@@ -560,9 +374,10 @@ fn write_table(rows: &[Summary], base: &ImpactSpec, path: &Path) -> Result<(), S
     write_atomic(path, s.as_bytes()).map_err(|e| e.to_string())
 }
 
-/// Fits `F_max/unit` and `t_max/unit` against `v0/v_b`, excluding the
-/// plateau (`F_max < 3 M g`), for the smoothed and the raw extraction; runs
-/// at the same `v0/v_b` (an ensemble of positions) are averaged first.
+/// Fits `F_max/unit` and `t_max/unit` against `v0/v_b` by the fit protocol
+/// of `scaling_fit::protocol` (ensembles averaged, the plateau
+/// `F_max < 3 M g` and speeds above `v_b` excluded, the running exponent),
+/// for the raw (primary) and the smoothed extraction.
 pub fn fit(table: &Path, json: Option<&Path>) -> Result<(), String> {
     let text = std::fs::read_to_string(table).map_err(|e| format!("{}: {e}", table.display()))?;
     let mut lines = text.lines();
@@ -648,69 +463,58 @@ pub fn fit(table: &Path, json: Option<&Path>) -> Result<(), String> {
 }
 
 /// The fit of one series (rows: v0/v_b, M g, force unit, time unit, then
-/// smoothed and raw F_max, t_max).
+/// smoothed and raw F_max, t_max) by `scaling_fit::protocol`: the raw
+/// early-stage peak is the primary observable, the smoothed one is fitted
+/// beside it.
 fn fit_series(rows: &[[f64; 8]]) -> Result<serde_json::Value, String> {
-    // Ensembles: rows with the same v0/v_b (several impact positions) are
-    // averaged, and the fit is made to the means.
-    let mut groups: Vec<(f64, Vec<[f64; 8]>)> = Vec::new();
-    for &r in rows {
-        match groups.iter_mut().find(|g| g.0 == r[0]) {
-            Some(g) => g.1.push(r),
-            None => groups.push((r[0], vec![r])),
-        }
-    }
-    groups.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let stats = |v: &[f64]| {
-        let n = v.len() as f64;
-        let mean = v.iter().sum::<f64>() / n;
-        let sd = if v.len() > 1 {
-            (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-        } else {
-            f64::NAN
-        };
-        (mean, sd)
+    use scaling_fit::protocol::{Rules, Run, fit_series as protocol_fit};
+    let rules = Rules::default();
+    let runs = |fi: usize, ti: usize| -> Vec<Run> {
+        rows.iter()
+            .map(|r| Run {
+                series: String::new(),
+                speed_ratio: r[0],
+                force: r[fi] / r[2],
+                time: r[ti] / r[3],
+                weight: r[1] / r[2],
+            })
+            .collect()
     };
-    println!(
-        "{:>12} {:>5} {:>24} {:>24}",
-        "v0/v_b", "runs", "F_max/unit (mean ± sd)", "t_max/unit (mean ± sd)"
-    );
-    let opts = scaling_fit::FitOptions::default();
-    let x: Vec<f64> = groups.iter().map(|g| g.0).collect();
-    let plateau: Vec<f64> = groups.iter().map(|g| g.1[0][1] / g.1[0][2]).collect();
     let mut report = serde_json::Map::new();
-    let mut table = Vec::new();
-    for (label, fi, ti) in [("smoothed", 4, 5), ("raw", 6, 7)] {
-        let mut fy = Vec::new();
-        let mut ty = Vec::new();
-        for g in &groups {
-            let f: Vec<f64> = g.1.iter().map(|r| r[fi] / r[2]).collect();
-            let t: Vec<f64> = g.1.iter().map(|r| r[ti] / r[3]).collect();
-            let ((fm, fs), (tm, ts)) = (stats(&f), stats(&t));
-            if label == "smoothed" {
+    for (label, fi, ti) in [("raw", 6, 7), ("smoothed", 4, 5)] {
+        let fit = protocol_fit("", &runs(fi, ti), &rules);
+        if label == "raw" {
+            println!(
+                "{:>12} {:>5} {:>24} {:>24}",
+                "v0/v_b", "runs", "F_max/unit (mean ± sd)", "t_max/unit (mean ± sd)"
+            );
+            for p in &fit.points {
                 println!(
-                    "{:>12.4e} {:>5} {:>13.4e} ± {:<9.2e} {:>13.4e} ± {:<9.2e}",
-                    g.0,
-                    g.1.len(),
-                    fm,
-                    fs,
-                    tm,
-                    ts
+                    "{:>12.4e} {:>5} {:>13.4e} ± {:<9.2e} {:>13.4e} ± {:<9.2e}{}",
+                    p.speed_ratio,
+                    p.runs,
+                    p.force_mean,
+                    p.force_sd,
+                    p.time_mean,
+                    p.time_sd,
+                    if p.plateau {
+                        "  (plateau)"
+                    } else if p.above_range {
+                        "  (above v_b)"
+                    } else {
+                        ""
+                    }
                 );
-                table.push(serde_json::json!({ "speed_ratio": g.0, "runs": g.1.len(), "force_mean": fm, "force_sd": fs, "time_mean": tm, "time_sd": ts }));
             }
-            fy.push(fm);
-            ty.push(tm);
         }
-        let ff = scaling_fit::fit_power_law_excluding(&x, &fy, &plateau, &opts)
-            .map_err(|e| format!("F_max ({label}): {e}"))?;
-        // t_max over the same points as F_max (those off the plateau).
-        let keep: Vec<usize> = (0..x.len()).filter(|i| !ff.excluded.contains(i)).collect();
-        let tx: Vec<f64> = keep.iter().map(|&i| x[i]).collect();
-        let tyk: Vec<f64> = keep.iter().map(|&i| ty[i]).collect();
-        let tf = scaling_fit::fit_power_law(&tx, &tyk, &opts)
-            .map_err(|e| format!("t_max ({label}): {e}"))?;
+        let (Some(ff), Some(tf)) = (&fit.force, &fit.time) else {
+            return Err(format!(
+                "{label}: {}",
+                fit.error.as_deref().unwrap_or("no fit")
+            ));
+        };
         println!(
-            "{label:>9}: F_max/unit ∝ (v0/v_b)^{:.3} ± {:.3} (95% CI {:.3}..{:.3}), t_max/unit ∝ (v0/v_b)^{:.3} ± {:.3} (95% CI {:.3}..{:.3}); {} points used, {} on the plateau excluded; paper: 4/3 and −2/3",
+            "{label:>9}: F_max/unit ∝ (v0/v_b)^{:.3} ± {:.3} (95% CI {:.3}..{:.3}), t_max/unit ∝ (v0/v_b)^{:.3} ± {:.3} (95% CI {:.3}..{:.3}); {} points used, {} on the plateau (F_max < {} M g) and {} above v_b excluded; paper: 4/3 and −2/3",
             ff.exponent,
             ff.exponent_se,
             ff.exponent_ci95[0],
@@ -720,11 +524,18 @@ fn fit_series(rows: &[[f64; 8]]) -> Result<serde_json::Value, String> {
             tf.exponent_ci95[0],
             tf.exponent_ci95[1],
             ff.used,
-            ff.excluded.len()
+            fit.points.iter().filter(|p| p.plateau).count(),
+            rules.plateau_factor,
+            fit.points
+                .iter()
+                .filter(|p| p.above_range && !p.plateau)
+                .count(),
         );
-        report.insert(label.into(), serde_json::json!({ "force": ff, "time": tf }));
+        report.insert(
+            label.into(),
+            serde_json::to_value(&fit).map_err(|e| e.to_string())?,
+        );
     }
-    report.insert("means".into(), serde_json::Value::Array(table));
     Ok(serde_json::Value::Object(report))
 }
 

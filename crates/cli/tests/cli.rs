@@ -137,7 +137,7 @@ fn impact_runs_and_writes_its_outputs() {
     // samples on disk marked incomplete, and exits non-zero.
     let text_scene = std::fs::read_to_string(&scene)
         .unwrap()
-        .replace("max_overlap = 0.5", "max_overlap = 0.02");
+        .replace("max_overlap = 1.0", "max_overlap = 0.02");
     let unstable = dir.join("unstable.toml");
     std::fs::write(&unstable, text_scene).unwrap();
     let out = bin()
@@ -223,7 +223,7 @@ fn bad_input_gives_one_clear_line_and_a_failure_code() {
             "dt_fraction = 0.5\nmax",
             "dt_fraction",
         ),
-        ("max_overlap = 0.5", "max_overlap = 3.0", "max_overlap"),
+        ("max_overlap = 1.0", "max_overlap = 3.0", "max_overlap"),
         ("skin = 0.3", "skin = 0.0", "skin"),
         ("hold_factor = 2.0", "hold_factor = 0.0", "stop.hold_factor"),
     ];

@@ -2,17 +2,23 @@
 //! experiment in silico): an [`ImpactSpec`] puts an intruder of diameter `D`
 //! and density `σ_i`/`ρ_i` just above the surface of a [`bed_prep::Bed`] with
 //! downward speed `v0`; [`run_impact`] records the grain force on it every
-//! step, ends the run by a stated [`StopRule`], and extracts the peak force
-//! `F_max` and its time `t_max` after first contact by a stated rule
-//! ([`extract`]). [`models`] holds the added-mass, shock-theory and
-//! Poncelet predictions the paper compares against.
+//! step, ends the run by a stated [`StopRule`], and extracts the early-stage
+//! peak force `F_max` and its time `t_max` after first contact by a stated
+//! rule ([`early`], [`extract()`]). [`models`] holds the added-mass, shock-theory and
+//! Poncelet predictions the paper compares against. [`experiment`] is the
+//! layer a tool calls: a scene from data to a stored result in the paper's
+//! dimensionless groups.
 
+pub mod early;
 pub mod error;
+pub mod experiment;
 pub mod extract;
 pub mod models;
 pub mod run;
 pub mod scene;
+pub mod suggest;
 
+pub use early::{EarlyEnd, EarlyRule, EarlyStage};
 pub use error::ImpactError;
 pub use extract::{Extraction, Sample, extract};
 pub use run::{ImpactRecord, Snapshots, StopReason, launch_position, run_impact, run_impact_with};

@@ -1,18 +1,16 @@
 //! Running one impact.
 //!
-//! Stop rule (see [`crate::StopRule`]), applied to the force averaged over
-//! the trailing smoothing window (two grain–grain contact times, as in the
-//! extraction), so single-contact spikes neither end a run nor hold it
-//! open: after first contact the run ends at the first of
-//! - *relaxed*: the averaged force has stayed below `relax_fraction` × its
-//!   running maximum for `hold_factor` × (time from contact to that
-//!   maximum);
-//! - *stopped*: the intruder no longer moves down (`v ≥ 0`);
-//!
-//! where *relaxed* and *stopped* only count once the averaged force has
-//! reached the intruder's weight `M g` at least once (before that, a slow
-//! intruder has only brushed a grain: its peak, near `M g`, is still to
-//! come); or
+//! Stop rule (see [`crate::StopRule`]): after first contact the run ends at
+//! the first of
+//! - the end of the early stage ([`crate::early`]): *depth* (the intruder
+//!   has sunk `stop.early_depth · D` below its first-contact height) or
+//!   *relaxed* (the force averaged over two grain contact times has stayed
+//!   below `relax_fraction` × its running maximum for `hold_factor` × the
+//!   time to that maximum, once that maximum has reached `M g`); with
+//!   `stop.after_early` the run goes on past a depth end, to record the
+//!   later force;
+//! - *stopped*: the intruder no longer moves down (`v ≥ 0`), once the
+//!   averaged force has reached `M g`;
 //! - *cap*: `cap_factor · min(D/v0, sqrt(D/g))` has passed since contact
 //!   (also counted from launch if contact never happens).
 
@@ -23,6 +21,7 @@ use contact_laws::{ContactLaw, LawVisitor};
 use dem_core::{Config, Parallelism, Simulation, Space};
 use serde::{Deserialize, Serialize};
 
+use crate::early::{EarlyEnd, EarlyRule, EarlyStage};
 use crate::error::ImpactError;
 use crate::extract::{Extraction, Sample, extract};
 use crate::scene::ImpactSpec;
@@ -33,6 +32,9 @@ use crate::scene::ImpactSpec;
 pub enum StopReason {
     /// The force relaxed well below its peak for long enough.
     Relaxed,
+    /// The intruder sank `stop.early_depth · D` past first contact: the
+    /// early stage is over.
+    Depth,
     /// The intruder stopped sinking.
     Stopped,
     /// The time cap was reached.
@@ -75,6 +77,10 @@ pub struct ImpactRecord {
     /// Number of bodies simulated (grains + intruder).
     #[serde(default)]
     pub bodies: usize,
+    /// Largest overlap / smaller diameter of any pair during the run (the
+    /// stability limit `max_overlap` stops a run above it).
+    #[serde(default)]
+    pub max_overlap: f64,
     /// `Some(diagnostic)` if the run stopped on an instability: the samples
     /// are those before it, and the peak (if any) is only that of the part
     /// recorded.
@@ -293,9 +299,6 @@ fn impact<S: Space, L: ContactLaw<S>>(
     let rule = spec.stop.clone();
     let weight = mass * g;
     let mut samples = Vec::new();
-    let mut t0: Option<f64> = None;
-    let (mut f_run, mut t_run) = (0.0f64, 0.0f64);
-    let mut below_since: Option<f64> = None;
     let mut reason = StopReason::Cap;
     let sample = |s: &Simulation<S, L>| {
         let p = s.particles();
@@ -321,7 +324,20 @@ fn impact<S: Space, L: ContactLaw<S>>(
     };
     let max_steps = ((cap + expected_contact + cap) / dt).ceil() as u64 + 10;
     let window = ((2.0 * t_c / dt).round() as usize).max(1);
-    let mut trailing = 0.0;
+    let early_rule = EarlyRule {
+        depth: rule.early_depth * d,
+        relax_fraction: rule.relax_fraction,
+        hold_factor: rule.hold_factor,
+        window,
+        weight,
+    };
+    let mut early = EarlyStage::new(early_rule);
+    // The relaxation rule alone, from the start: what ends a run that goes
+    // on past a depth end (`after_early`).
+    let mut late = EarlyStage::new(EarlyRule {
+        depth: f64::INFINITY,
+        ..early_rule
+    });
     // Energy watch: with dissipative contacts and conservative gravity the
     // total energy can only fall; velocity Verlet's bounded error at these
     // steps is ~1e-4 of the contact energy (see dem-core's energy tests),
@@ -332,6 +348,7 @@ fn impact<S: Space, L: ContactLaw<S>>(
     let energy_input = 0.5 * mass * v0 * v0;
     let mut energy_error = None;
     let mut next_snapshot = 0usize;
+    let mut peak_overlap = 0.0f64;
     let mut snapshot_error = None;
     let run = sim.run(max_steps, |s| {
         if let Some(snap) = snapshots
@@ -360,18 +377,13 @@ fn impact<S: Space, L: ContactLaw<S>>(
                 return ControlFlow::Break(());
             }
         }
+        peak_overlap = peak_overlap.max(s.stats().max_overlap_ratio);
         let x = sample(s);
         samples.push(x);
-        trailing += x.force;
-        if samples.len() > window {
-            trailing -= samples[samples.len() - 1 - window].force;
-        }
-        let smoothed = trailing / samples.len().min(window) as f64;
         let t = x.time;
-        if t0.is_none() && x.force > 0.0 {
-            t0 = Some(t);
-        }
-        let Some(start) = t0 else {
+        let ended = early.push(&x);
+        let late_end = late.push(&x);
+        let Some(start) = early.t0() else {
             if rule.max_steps.is_some_and(|m| samples.len() as u64 >= m) {
                 reason = StopReason::Steps;
                 return ControlFlow::Break(());
@@ -382,25 +394,27 @@ fn impact<S: Space, L: ContactLaw<S>>(
                 ControlFlow::Continue(())
             };
         };
-        // The bed must have held the intruder's weight at least once before
-        // a relaxation or a stop can end the run: a slow intruder first
-        // brushes a grain or two, and its real peak (≈ M g, the plateau)
-        // comes later, once gravity has pushed it into the bed.
-        let engaged = f_run >= weight;
-        if smoothed > f_run {
-            f_run = smoothed;
-            t_run = t;
-            below_since = None;
-        } else if smoothed < rule.relax_fraction * f_run {
-            let since = *below_since.get_or_insert(t);
-            if engaged && t - since >= rule.hold_factor * (t_run - start).max(dt) {
+        match ended {
+            Some(EarlyEnd::Relaxed) => {
                 reason = StopReason::Relaxed;
                 return ControlFlow::Break(());
             }
-        } else {
-            below_since = None;
+            Some(EarlyEnd::Depth) if !rule.after_early => {
+                reason = StopReason::Depth;
+                return ControlFlow::Break(());
+            }
+            _ => {}
         }
-        if engaged && x.velocity >= 0.0 {
+        // Past a depth end (`after_early`), a relaxation still ends the run.
+        if late_end == Some(EarlyEnd::Relaxed) {
+            reason = StopReason::Relaxed;
+            return ControlFlow::Break(());
+        }
+        // The bed must have held the intruder's weight at least once before
+        // a stop can end the run: a slow intruder first brushes a grain or
+        // two, and its real peak (≈ M g, the plateau) comes later, once
+        // gravity has pushed it into the bed.
+        if early.engaged() && x.velocity >= 0.0 {
             reason = StopReason::Stopped;
             return ControlFlow::Break(());
         }
@@ -422,7 +436,7 @@ fn impact<S: Space, L: ContactLaw<S>>(
     if let Some(e) = snapshot_error {
         return Err(e.into());
     }
-    let peak = extract(&samples, dt, 2.0 * t_c);
+    let peak = extract(&samples, dt, 2.0 * t_c, early_rule);
     let record = ImpactRecord {
         spec: spec.clone(),
         dt,
@@ -435,6 +449,7 @@ fn impact<S: Space, L: ContactLaw<S>>(
         peak,
         engine: sim.stats(),
         bodies: sim.particles().len(),
+        max_overlap: peak_overlap,
         incomplete: None,
         wall_seconds: started.elapsed().as_secs_f64(),
     };

@@ -57,6 +57,14 @@ pub struct StopRule {
     /// quick looks; the run then ends as `steps`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_steps: Option<u64>,
+    /// The early stage ends once the intruder has sunk this many diameters
+    /// `D` below its first-contact height (> 0; default 0.5: see
+    /// [`crate::early`]).
+    pub early_depth: f64,
+    /// Keep running past a depth end of the early stage (to a relaxation, a
+    /// stop or the cap), to record the later force; `F_max` is still the
+    /// early-stage peak, and the global maximum is reported beside it.
+    pub after_early: bool,
 }
 
 impl Default for StopRule {
@@ -66,6 +74,8 @@ impl Default for StopRule {
             hold_factor: 2.0,
             cap_factor: 10.0,
             max_steps: None,
+            early_depth: 0.5,
+            after_early: false,
         }
     }
 }
@@ -86,9 +96,12 @@ pub struct ImpactSpec {
     #[serde(default = "default_dt_fraction")]
     pub dt_fraction: f64,
     /// Stability limit: the run stops with an error once an overlap exceeds
-    /// this fraction of the smaller diameter of the pair, in (0, 2]. Near
-    /// `v0 ≈ v_b` overlaps approach a grain size (as the paper notes); raise
-    /// it knowingly.
+    /// this fraction of the smaller diameter of the pair, in (0, 2]. The
+    /// default 1 is a pass-through: the smaller body wholly inside the
+    /// other's surface (a grain through the intruder, or two grains through
+    /// each other). Near `v0 ≈ v_b` overlaps approach half a grain size,
+    /// as the paper describes, and must not stop the run; the energy watch
+    /// and the non-finite checks catch the other failures.
     #[serde(default = "default_max_overlap")]
     pub max_overlap: f64,
     /// Verlet skin in units of the smallest grain diameter, in (0, 2]: pairs
@@ -106,7 +119,7 @@ pub struct ImpactSpec {
 }
 
 fn default_max_overlap() -> f64 {
-    0.5
+    1.0
 }
 
 fn default_skin() -> f64 {
@@ -159,7 +172,18 @@ impl ImpactSpec {
 
     /// `v_b = sqrt(K/σ_g)` (2D) or `sqrt(E*/ρ_g)` (3D).
     pub fn vb(&self) -> f64 {
-        (self.bed.law.modulus / self.bed.density).sqrt()
+        self.groups().vb
+    }
+
+    /// The scene's dimensionless groups (`scaling_fit::groups`, the one
+    /// definition).
+    pub fn groups(&self) -> scaling_fit::Groups {
+        scaling_fit::Groups::new(
+            self.bed.dimension,
+            self.bed.law.modulus,
+            self.bed.density,
+            self.intruder.diameter,
+        )
     }
 
     /// Intruder mass.
@@ -222,6 +246,7 @@ impl ImpactSpec {
         }
         positive("stop.hold_factor", s.hold_factor)?;
         positive("stop.cap_factor", s.cap_factor)?;
+        positive("stop.early_depth", s.early_depth)?;
         if s.max_steps == Some(0) {
             return Err(invalid("stop.max_steps", 0, ">= 1"));
         }

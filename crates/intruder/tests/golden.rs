@@ -35,7 +35,7 @@ fn digest(rec: &ImpactRecord) -> u64 {
 }
 
 /// The committed digest of the scene below (see the module docs).
-const GOLDEN: u64 = 0xa97cc9d1299553b3;
+const GOLDEN: u64 = 0xa4dfbc1094221a38;
 
 #[test]
 fn force_history_is_bitwise_identical_at_1_2_and_8_threads() {
