@@ -20,7 +20,7 @@ use std::fmt::Write as _;
 use std::process::Command;
 
 use bed_prep::{BedCache, BedSpec, Preparation};
-use contact_laws::{Dim2, Dim3, LawSpec, Space};
+use contact_laws::{Dim2, Dim3};
 use dem_core::Parallelism;
 use serde::{Deserialize, Serialize};
 
@@ -73,12 +73,7 @@ pub fn spec(name: &str, quick: bool) -> Result<BedSpec, String> {
                 .trim_start_matches("alpha=")
                 .parse()
                 .map_err(|_| "bad alpha")?;
-            let n = if quick { 400 } else { 10_000 };
-            let mut s = BedSpec::paper_2d(n);
-            let m = <Dim2 as Space>::ball_measure(1.0);
-            s.law = LawSpec::from_restitution::<Dim2>(785.0, alpha, 0.5, mu, 1.0, 0.5 * m, 1.0)
-                .map_err(|e| e.to_string())?;
-            Ok(s)
+            crate::figures::bed_2d(mu, alpha, 785.0, 0.1, quick)
         }
         [size, how] => {
             let n = match (*size, quick) {

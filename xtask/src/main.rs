@@ -1,5 +1,8 @@
 //! Project tasks.
 //!
+//! `cargo xtask figures [--quick] [--only fig3a,…]` regenerates every figure
+//! and `figures/REPORT.md` (see [`figures`]).
+//!
 //! `cargo xtask lammps-laws` runs each row of the LAMMPS table of
 //! `contact_laws::lammps` in LAMMPS itself (needs `lmp`; see [`lammps_laws`]).
 //!
@@ -30,6 +33,7 @@
 //! instead (see [`laws`]).
 
 mod beds;
+mod figures;
 mod lammps;
 mod lammps_laws;
 mod laws;
@@ -111,6 +115,7 @@ fn main() -> ExitCode {
         Some("bench-one") => bench_one(&args[1..]),
         Some("lammps-laws") => lammps_laws::check().map(|r| println!("{r}")),
         Some("beds") => beds_command(&args[1..]),
+        Some("figures") => figures_command(&args[1..]),
         Some("beds-one") => {
             let quick = args.iter().any(|a| a == "--quick");
             match args.get(1) {
@@ -122,7 +127,7 @@ fn main() -> ExitCode {
             }
         }
         _ => Err(
-            "usage: cargo xtask bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write] [--laws [--repeats R]]".into(),
+            "usage: cargo xtask figures [--quick] [--only fig3a,…] [--out DIR] [--threads N] | beds [--quick] [--only …] [--compare-derived] | lammps-laws | bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write] [--laws [--repeats R]]".into(),
         ),
     };
     match result {
@@ -308,6 +313,42 @@ fn bench(args: &[String]) -> Result<(), String> {
 }
 
 /// `cargo xtask beds`.
+fn figures_command(args: &[String]) -> Result<(), String> {
+    let mut opts = figures::Options {
+        quick: false,
+        only: None,
+        out: None,
+        threads: 2,
+    };
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--quick" => opts.quick = true,
+            "--only" => {
+                let v = it.next().ok_or("`--only` needs a list of figure ids")?;
+                opts.only = Some(v.split(',').map(String::from).collect());
+            }
+            "--out" => {
+                let v = it.next().ok_or("`--out` needs a folder")?;
+                opts.out = Some(v.into());
+            }
+            "--threads" => {
+                let v = it.next().ok_or("`--threads` needs a number")?;
+                opts.threads = match v.parse::<usize>() {
+                    Ok(n) if n >= 1 => n,
+                    _ => return Err(format!("invalid `--threads` = {v:?}: must be >= 1")),
+                };
+            }
+            other => return Err(format!("unknown option {other:?} for figures")),
+        }
+    }
+    // The workspace root: xtask's manifest folder's parent.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .ok_or("no workspace root")?;
+    figures::run(root, &opts)
+}
+
 fn beds_command(args: &[String]) -> Result<(), String> {
     let quick = args.iter().any(|a| a == "--quick");
     let write = !args.iter().any(|a| a == "--no-write") && !quick;

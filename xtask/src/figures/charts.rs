@@ -1,0 +1,314 @@
+//! From a study's results to its charts (and the fits behind them).
+
+use scaling_fit::protocol::{Rules, Run, SeriesFit, fit_series};
+
+use super::declare::{Figure, Plot, Study};
+use super::plot::{Chart, Corner, Curve, Mark, Slope};
+use super::runs::Results;
+
+/// The runs of a study as protocol rows (finished runs only).
+pub fn rows(study: &Study, results: &Results) -> Vec<Run> {
+    let mut v = Vec::new();
+    for (series, done) in study.series.iter().zip(results) {
+        for d in done {
+            if let (Some(s), None) = (&d.summary, &d.failure) {
+                v.push(Run {
+                    series: series.label.clone(),
+                    speed_ratio: s.speed_ratio,
+                    force: s.force,
+                    time: s.time,
+                    weight: s.weight / s.force_unit,
+                });
+            }
+        }
+    }
+    v
+}
+
+/// The protocol's fit of every series of a study.
+pub fn fits(study: &Study, results: &Results, rules: &Rules) -> Vec<SeriesFit> {
+    let r = rows(study, results);
+    study
+        .series
+        .iter()
+        .map(|s| fit_series(&s.label, &r, rules))
+        .collect()
+}
+
+fn unit_names(study: &Study) -> (&'static str, &'static str) {
+    let three = study
+        .series
+        .first()
+        .and_then(|s| s.scenes.first())
+        .is_some_and(|s| s.bed.dimension == 3);
+    if three {
+        ("F_max / (E* D²)", "3D")
+    } else {
+        ("F_max / (K D)", "2D")
+    }
+}
+
+/// Points with ± sd bars (only where an ensemble gives an sd).
+fn curve(label: &str, pts: impl Iterator<Item = (f64, f64, f64)>) -> Curve {
+    let mut c = Curve {
+        label: label.to_string(),
+        ..Curve::default()
+    };
+    let mut errs = Vec::new();
+    for (x, y, sd) in pts {
+        c.points.push((x, y));
+        errs.push(if sd.is_finite() && sd < y {
+            (y - sd, y + sd)
+        } else {
+            (y, y)
+        });
+    }
+    c.errors = errs;
+    c
+}
+
+/// A reference slope through the middle of the fitted points of the first
+/// series that has them.
+fn anchor(fits: &[SeriesFit], force: bool) -> (f64, f64) {
+    for f in fits {
+        let used: Vec<_> = f
+            .points
+            .iter()
+            .filter(|p| !p.plateau && !p.above_range)
+            .collect();
+        if let Some(p) = used.get(used.len() / 2) {
+            return (
+                p.speed_ratio,
+                if force { p.force_mean } else { p.time_mean },
+            );
+        }
+    }
+    (0.1, 0.01)
+}
+
+/// The chart of `figure`.
+pub fn chart(figure: &Figure, study: &Study, results: &Results, fits: &[SeriesFit]) -> Chart {
+    let (force_label, dim) = unit_names(study);
+    let mut c = Chart {
+        title: figure.title.clone(),
+        ..Chart::default()
+    };
+    match figure.plot {
+        Plot::Force => {
+            c.x_label = "v0 / v_b".into();
+            c.y_label = force_label.into();
+            c.log_x = true;
+            c.log_y = true;
+            for f in fits {
+                c.curves.push(curve(
+                    &f.series,
+                    f.points
+                        .iter()
+                        .map(|p| (p.speed_ratio, p.force_mean, p.force_sd)),
+                ));
+                // Each series' own plateau M g (dotted) when the series
+                // differ in it.
+            }
+            let through = anchor(fits, true);
+            c.slopes.push(Slope {
+                label: "paper: 4/3".into(),
+                slope: 4.0 / 3.0,
+                through,
+                colour: 0,
+            });
+            if figure.id == "fig4a" {
+                c.slopes.push(Slope {
+                    label: "added mass; shock (α = 1): 1".into(),
+                    slope: 1.0,
+                    through,
+                    colour: 1,
+                });
+                c.slopes.push(Slope {
+                    label: "Poncelet: 2".into(),
+                    slope: 2.0,
+                    through,
+                    colour: 3,
+                });
+            }
+            if let Some(p) = fits.first().and_then(|f| f.points.first()) {
+                c.hlines
+                    .push((p.weight, format!("M g ({})", fits[0].series)));
+            }
+        }
+        Plot::Time => {
+            c.x_label = "v0 / v_b".into();
+            c.y_label = "t_max v_b / D".into();
+            c.log_x = true;
+            c.log_y = true;
+            c.legend = Corner::LowerLeft;
+            for f in fits {
+                c.curves.push(curve(
+                    &f.series,
+                    f.points
+                        .iter()
+                        .map(|p| (p.speed_ratio, p.time_mean, p.time_sd)),
+                ));
+            }
+            c.slopes.push(Slope {
+                label: "paper: −2/3".into(),
+                slope: -2.0 / 3.0,
+                through: anchor(fits, false),
+                colour: 0,
+            });
+        }
+        Plot::ForceVsDensity => {
+            c.x_label = "σ_i / σ_g".into();
+            c.y_label = format!("{force_label} at the top speed");
+            c.log_x = true;
+            c.log_y = true;
+            let mut pts = Vec::new();
+            for (series, done) in study.series.iter().zip(results) {
+                let Some(top) = done
+                    .iter()
+                    .filter_map(|d| d.summary.as_ref().filter(|_| d.failure.is_none()))
+                    .map(|s| s.speed_ratio)
+                    .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))))
+                else {
+                    continue;
+                };
+                if !series.label.starts_with("g = 0.1") {
+                    continue;
+                }
+                let f: Vec<f64> = done
+                    .iter()
+                    .filter_map(|d| d.summary.as_ref().filter(|_| d.failure.is_none()))
+                    .filter(|s| s.speed_ratio == top)
+                    .map(|s| s.force)
+                    .collect();
+                let density = series.scenes[0].intruder.density / series.scenes[0].bed.density;
+                let n = f.len() as f64;
+                let mean = f.iter().sum::<f64>() / n;
+                let sd = if f.len() > 1 {
+                    (f.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+                } else {
+                    f64::NAN
+                };
+                pts.push((density, mean, sd));
+            }
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            c.curves
+                .push(curve(&format!("{dim}, g = 0.1, v0 = v_b"), pts.into_iter()));
+        }
+        Plot::Running => {
+            c.x_label = "v0 / v_b (window centre)".into();
+            c.y_label = "local exponent d ln F_max / d ln v0 (and of t_max)".into();
+            c.legend = Corner::MiddleRight;
+            c.log_x = true;
+            for f in fits {
+                c.curves.push(Curve {
+                    label: format!("F: {}", f.series),
+                    points: f
+                        .running
+                        .iter()
+                        .map(|r| (r.speed_ratio, r.force_exponent))
+                        .collect(),
+                    errors: f
+                        .running
+                        .iter()
+                        .map(|r| (r.force_ci95[0], r.force_ci95[1]))
+                        .collect(),
+                    line: false,
+                });
+            }
+            if let Some(f) = fits.first() {
+                c.curves.push(Curve {
+                    label: format!("t: {}", f.series),
+                    points: f
+                        .running
+                        .iter()
+                        .map(|r| (r.speed_ratio, r.time_exponent))
+                        .collect(),
+                    errors: f
+                        .running
+                        .iter()
+                        .map(|r| (r.time_ci95[0], r.time_ci95[1]))
+                        .collect(),
+                    line: false,
+                });
+            }
+            c.hlines.push((4.0 / 3.0, "paper: 4/3".into()));
+            c.hlines.push((-2.0 / 3.0, "paper: −2/3".into()));
+            let alpha = study
+                .series
+                .first()
+                .and_then(|s| s.scenes.first())
+                .map_or(1.0, |s| s.bed.law.alpha);
+            c.hlines.push((
+                2.0 * alpha / (alpha + 1.0),
+                format!("shock: 2α/(α+1), α = {alpha}"),
+            ));
+            c.hlines.push((0.0, "plateau: 0".into()));
+        }
+        Plot::RawOverSmoothed => {
+            c.x_label = "v0 / v_b".into();
+            c.y_label = "raw F_max / smoothed F_max".into();
+            c.log_x = true;
+            for (series, done) in study.series.iter().zip(results) {
+                let pts: Vec<(f64, f64)> = done
+                    .iter()
+                    .filter_map(|d| d.summary.as_ref().filter(|_| d.failure.is_none()))
+                    .map(|s| (s.speed_ratio, s.f_max_raw / s.f_max_smooth))
+                    .collect();
+                c.curves.push(Curve {
+                    label: series.label.clone(),
+                    points: pts,
+                    ..Curve::default()
+                });
+            }
+            c.hlines.push((1.0, "no bias: 1".into()));
+        }
+        Plot::Traces => unreachable!("traces are drawn by `trace_panels`"),
+    }
+    c
+}
+
+/// One panel per traced run: `F/F_max` against `(t − t0) v_b/D`, the
+/// early-stage peak, the global maximum and the end of the early stage
+/// marked.
+pub fn trace_panels(study: &Study, results: &Results) -> Vec<Chart> {
+    let mut out = Vec::new();
+    for (series, done) in study.series.iter().zip(results) {
+        let Some(d) = done.first() else { continue };
+        let (Some(s), Some(tr)) = (&d.summary, &d.trace) else {
+            continue;
+        };
+        let scale = s.force_unit / s.f_max_raw;
+        let mut c = Chart {
+            title: format!("{} (ended: {:?})", series.label, s.stop),
+            x_label: "(t − t0) v_b / D".into(),
+            y_label: "F / F_max".into(),
+            legend: Corner::UpperRight,
+            ..Chart::default()
+        };
+        c.curves.push(Curve {
+            label: "grain force on the intruder".into(),
+            points: tr
+                .time
+                .iter()
+                .zip(&tr.force)
+                .map(|(t, f)| (*t, f * scale))
+                .collect(),
+            errors: Vec::new(),
+            line: true,
+        });
+        c.marks.push(Mark {
+            at: (s.time, 1.0),
+            label: "early-stage peak (F_max, t_max)".into(),
+            filled: false,
+        });
+        c.marks.push(Mark {
+            at: (s.t_max_global / s.time_unit, s.f_max_global / s.f_max_raw),
+            label: "global maximum".into(),
+            filled: true,
+        });
+        c.vlines
+            .push((s.early_end / s.time_unit, "end of the early stage".into()));
+        out.push(c);
+    }
+    out
+}
