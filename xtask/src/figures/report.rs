@@ -37,9 +37,9 @@ fn verdict(f: &PowerLawFit, paper: f64) -> &'static str {
     } else if lo <= paper && paper <= hi {
         "inside"
     } else if paper < lo {
-        "below the interval"
+        "paper's value below the CI"
     } else {
-        "above the interval"
+        "paper's value above the CI"
     }
 }
 
@@ -76,7 +76,7 @@ pub fn write(
     let _ = writeln!(s, "## Fitted exponents against the paper's\n");
     let _ = writeln!(
         s,
-        "| study | series | points used | F_max exponent ± se [95 % CI] | paper 4/3 | t_max exponent ± se [95 % CI] | paper −2/3 |\n|---|---|---:|---|---|---|---|"
+        "| study | series | points used | F_max exponent ± se [95 % CI] | paper's 4/3 | t_max exponent ± se [95 % CI] | paper's −2/3 |\n|---|---|---:|---|---|---|---|"
     );
     let mut sentences = Vec::new();
     for sec in sections.iter().filter(|x| x.study.name != "traces") {
@@ -128,7 +128,7 @@ pub fn write(
         if *fv != "inside" || *tv != "inside" {
             let _ = writeln!(
                 s,
-                "- {study} / {series}: F_max exponent {fe:.3} (4/3 {fv}), t_max exponent {te:.3} (−2/3 {tv})."
+                "- {study} / {series}: F_max exponent {fe:.3} (4/3: {fv}), t_max exponent {te:.3} (−2/3: {tv})."
             );
         }
     }
