@@ -138,25 +138,27 @@ fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     }
 }
 
-/// A tick label: on a log axis only the decades (`10⁻³`-style as `1e-3`,
-/// or `0.01` … `100` written out), others left blank; on a linear axis up to
-/// four significant digits.
+/// A tick label: on a log axis only 1, 2 and 5 times a power of ten
+/// (`0.002` … `5000` written out, `1e-5` beyond), others left blank; on a
+/// linear axis up to four decimals.
 fn tick(v: f64, log: bool) -> String {
     if log {
-        let e = v.log10();
-        if (e - e.round()).abs() > 1e-6 {
+        // Label 1, 2 and 5 times each decade; leave the others blank.
+        let e = v.log10().floor();
+        let mantissa = v / 10f64.powf(e);
+        let m = [1.0, 2.0, 5.0, 10.0]
+            .into_iter()
+            .find(|m| (mantissa - m).abs() < 1e-6 * m);
+        let Some(m) = m else {
             return String::new();
-        }
-        let k = e.round() as i32;
-        if (-2..=3).contains(&k) {
-            let x = 10f64.powi(k);
-            if k < 0 {
-                format!("{x:.*}", (-k) as usize)
-            } else {
-                format!("{x:.0}")
-            }
+        };
+        let x = m * 10f64.powf(e);
+        let k = x.log10().floor() as i32;
+        if (-3..=3).contains(&k) {
+            let digits = (-k).max(0) as usize;
+            format!("{x:.digits$}")
         } else {
-            format!("1e{k}")
+            format!("{}e{k}", (x / 10f64.powi(k)).round())
         }
     } else if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e5) {
         format!("{v:.2e}")
@@ -334,6 +336,9 @@ where
                 };
                 (xv, s.through.1 * (xv / s.through.0).powf(s.slope))
             })
+            // Only inside the plotted range (plotters would clamp the rest
+            // onto the frame).
+            .filter(|p| p.1 >= y_range.0 && p.1 <= y_range.1)
             .collect();
         chart
             .draw_series(DashedLineSeries::new(pts, 8, 5, colour.stroke_width(2)))
