@@ -1,14 +1,16 @@
 //! `cargo xtask beds`: every figure's bed, made (or read from the cache)
 //! with its cost and metrics recorded in `BENCHMARKS.md`; and
-//! `cargo xtask beds --compare-derived`: impacts on a frictionless-prepared
-//! bed against impacts on a directly settled one.
+//! `cargo xtask beds --compare-derived`: impacts on frictionless-prepared
+//! beds against impacts on directly settled ones (2D 10,000 disks, 3D 1,500
+//! spheres).
 //!
 //! The beds (issue 13):
 //! - 2D, 10,000 disks (the paper's Fig. 3a bed): μ ∈ {0, 0.1, 0.5, 1} at
 //!   α = 1 and α ∈ {1.5, 2} at μ = 0, restitution 0.5 for two small
 //!   grains at relative speed 1 (`LawSpec::from_restitution`);
-//! - 3D, 20,000 spheres (α = 1.5, μ = 0.5): directly settled and
-//!   frictionless-prepared (`Protocol::prepare`);
+//! - 3D, 20,000 spheres (α = 1.5, μ = 0.5), directly settled (the
+//!   frictionless-prepared one, `Protocol::prepare`, is `--only
+//!   3d20k:frictionless`: it did not settle in 520,000 steps);
 //! - 3D, 100,000 spheres (α = 1.5, μ = 0.5), directly settled (the
 //!   frictionless preparation takes more steps: see `--compare-derived`).
 //!
@@ -56,7 +58,9 @@ pub fn names(quick: bool) -> Vec<String> {
     .map(|(mu, a)| format!("2d:mu={mu}:alpha={a}"))
     .collect();
     v.push("3d20k:direct".into());
-    v.push("3d20k:frictionless".into());
+    // Not "3d20k:frictionless": its damp phase at μ = 0 had not settled
+    // after 520,000 steps (14 minutes), against 78,700 steps directly; it
+    // can still be made with `--only 3d20k:frictionless`.
     if !quick {
         v.push("3d100k:direct".into());
     }
@@ -206,72 +210,110 @@ pub fn make_all(quick: bool, only: Option<&[String]>) -> Result<String, String> 
     Ok(s)
 }
 
-/// Impacts on the 20k direct and frictionless-prepared beds: D = 10,
-/// v0/v_b = 0.1, three lateral positions each; F_max and t_max (raw) with
-/// their means and position-to-position scatter.
+/// Impacts on directly settled beds against the same beds prepared
+/// frictionless (settled at μ = 0, then verified under μ = 0.5): the 2D
+/// 10,000-disk μ = 0.5 bed (D = 7) and a 3D 1,500-sphere μ = 0.5 bed
+/// (D = 4; the 20,000-sphere frictionless preparation did not settle in
+/// 520,000 steps), v0/v_b = 0.1, three lateral positions each; F_max and
+/// t_max (raw, early stage) with their means and position-to-position
+/// scatter. `quick`: the 2D pair at 400 disks.
 pub fn compare_derived(quick: bool) -> Result<String, String> {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "| bed | position (x, y) | F_max raw | t_max raw | steps |\n|---|---|---:|---:|---:|"
+        "| pair | bed | position | F_max / unit | t_max v_b/D | bed steps |\n|---|---|---|---:|---:|---:|"
     );
     let mut summary = Vec::new();
-    for name in ["3d20k:direct", "3d20k:frictionless"] {
-        let spec = spec(name, quick)?;
-        let cache = BedCache::default_location();
-        let par = Parallelism::Threads(2);
-        let (bed, _) = cache
-            .get_or_make::<Dim3>(&spec, par, |_| {})
-            .map_err(|e| e.to_string())?;
-        let mut f = Vec::new();
-        let mut t = Vec::new();
-        for pos in [[0.3, 0.3], [0.5, 0.5], [0.7, 0.6]] {
-            let mut scene = intruder::ImpactSpec::paper_fig3a(10, 0.1);
-            scene.bed = spec.clone();
-            scene.intruder.diameter = if quick { 4.0 } else { 10.0 };
-            scene.intruder.lateral = pos.to_vec();
-            scene.intruder.speed = 0.1 * scene.vb();
-            let rec = intruder::run_impact::<Dim3>(&scene, &bed, par).map_err(|e| e.to_string())?;
-            let p = rec.peak.ok_or("no contact")?;
-            let _ = writeln!(
-                s,
-                "| `{name}` | {pos:?} | {:.5e} | {:.5e} | {} |",
-                p.f_max_raw,
-                p.t_max_raw,
-                rec.samples.len()
-            );
-            f.push(p.f_max_raw);
-            t.push(p.t_max_raw);
+    let cache = BedCache::default_location();
+    let par = Parallelism::Threads(2);
+    let mut pairs: Vec<(&str, BedSpec, f64, Vec<Vec<f64>>)> = Vec::new();
+    pairs.push((
+        "2D, μ = 0.5",
+        spec("2d:mu=0.5:alpha=1", quick)?,
+        if quick { 5.0 } else { 7.0 },
+        vec![vec![0.3], vec![0.5], vec![0.7]],
+    ));
+    pairs.push((
+        "3D, μ = 0.5",
+        spec("3d20k:direct", true)?,
+        4.0,
+        vec![vec![0.3, 0.3], vec![0.5, 0.5], vec![0.7, 0.6]],
+    ));
+    for (pair, direct, d, positions) in pairs {
+        for how in [Preparation::Direct, Preparation::Frictionless] {
+            let mut bed = direct.clone();
+            bed.protocol.prepare = how;
+            let mut f = Vec::new();
+            let mut t = Vec::new();
+            for pos in &positions {
+                let mut scene = intruder::ImpactSpec::paper_fig3a(bed.grains, 0.1);
+                scene.bed = bed.clone();
+                scene.intruder.diameter = d;
+                if bed.dimension == 3 {
+                    scene.intruder.density = 4.0 * bed.density;
+                }
+                scene.intruder.lateral = pos.clone();
+                scene.intruder.speed = 0.1 * scene.vb();
+                let rec = intruder::experiment::run_scene(&scene, &cache, par, |_| {})
+                    .map_err(|e| e.to_string())?;
+                let g = scene.groups();
+                let p = rec.peak.ok_or("no contact")?;
+                let steps = if bed.dimension == 2 {
+                    cache
+                        .get::<Dim2>(&bed)
+                        .ok()
+                        .flatten()
+                        .map(|b| b.metrics.steps)
+                } else {
+                    cache
+                        .get::<Dim3>(&bed)
+                        .ok()
+                        .flatten()
+                        .map(|b| b.metrics.steps)
+                };
+                let _ = writeln!(
+                    s,
+                    "| {pair} | {how:?} | {pos:?} | {:.5e} | {:.4e} | {} |",
+                    g.force(p.f_max_raw),
+                    g.time(p.t_max_raw),
+                    steps.map_or("?".into(), |n| n.to_string())
+                );
+                f.push(g.force(p.f_max_raw));
+                t.push(g.time(p.t_max_raw));
+            }
+            let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+            let sd = |v: &[f64]| {
+                let m = mean(v);
+                (v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (v.len() - 1) as f64).sqrt()
+            };
+            summary.push((pair, how, mean(&f), sd(&f), mean(&t), sd(&t)));
         }
-        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
-        let sd = |v: &[f64]| {
-            let m = mean(v);
-            (v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / (v.len() - 1) as f64).sqrt()
-        };
-        summary.push((name, mean(&f), sd(&f), mean(&t), sd(&t)));
     }
     let _ = writeln!(
         s,
-        "\n| bed | mean F_max | position scatter (sd) | mean t_max | position scatter (sd) |\n|---|---:|---:|---:|---:|"
+        "\n| pair | bed | mean F_max / unit | position scatter (sd) | mean t_max v_b/D | position scatter (sd) |\n|---|---|---:|---:|---:|---:|"
     );
-    for (name, fm, fs, tm, ts) in &summary {
+    for (pair, how, fm, fs, tm, ts) in &summary {
         let _ = writeln!(
             s,
-            "| `{name}` | {fm:.5e} | {fs:.2e} | {tm:.4e} | {ts:.2e} |"
+            "| {pair} | {how:?} | {fm:.5e} | {fs:.2e} | {tm:.4e} | {ts:.2e} |"
         );
     }
-    let (a, b) = (&summary[0], &summary[1]);
-    let _ = writeln!(
-        s,
-        "\nDifference of the means (frictionless-prepared − direct): F_max {:+.2e} ({:+.1} %), against position scatters {:.2e} and {:.2e}; t_max {:+.2e} ({:+.1} %), against {:.2e} and {:.2e}.",
-        b.1 - a.1,
-        100.0 * (b.1 / a.1 - 1.0),
-        a.2,
-        b.2,
-        b.3 - a.3,
-        100.0 * (b.3 / a.3 - 1.0),
-        a.4,
-        b.4
-    );
+    for w in summary.chunks(2) {
+        let (a, b) = (&w[0], &w[1]);
+        let _ = writeln!(
+            s,
+            "\n{}: difference of the means (frictionless-prepared − direct): F_max {:+.2e} ({:+.1} %), against position scatters {:.2e} and {:.2e}; t_max {:+.2e} ({:+.1} %), against {:.2e} and {:.2e}.",
+            a.0,
+            b.2 - a.2,
+            100.0 * (b.2 / a.2 - 1.0),
+            a.3,
+            b.3,
+            b.4 - a.4,
+            100.0 * (b.4 / a.4 - 1.0),
+            a.5,
+            b.5
+        );
+    }
     Ok(s)
 }

@@ -307,5 +307,15 @@ pub fn studies(scale: Scale) -> Result<Vec<Study>, String> {
         figures: vec![fig("traces", "F(t) past the early stage: early-stage peak and global maximum", Plot::Traces)],
         traces: true,
     });
+    // Run order: the paper's main figure first, then the traces and the 3D
+    // set, then the rest (a long full run that is stopped early has the
+    // most telling studies done).
+    const ORDER: [&str; 5] = ["fig3ab", "traces", "fig4cd", "fig4ab", "fig3cd"];
+    out.sort_by_key(|s| {
+        ORDER
+            .iter()
+            .position(|n| *n == s.name)
+            .unwrap_or(ORDER.len())
+    });
     Ok(out)
 }
