@@ -127,7 +127,7 @@ fn main() -> ExitCode {
             }
         }
         _ => Err(
-            "usage: cargo xtask figures [--quick] [--only fig3a,…] [--out DIR] [--threads N] | beds [--quick] [--only …] [--compare-derived] | lammps-laws | bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write] [--laws [--repeats R]]".into(),
+            "usage: cargo xtask figures [--quick] [--only fig3a,…] [--out DIR] [--threads N] [--code-version V] | beds [--quick] [--only …] [--compare-derived] | lammps-laws | bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write] [--laws [--repeats R]]".into(),
         ),
     };
     match result {
@@ -319,6 +319,7 @@ fn figures_command(args: &[String]) -> Result<(), String> {
         only: None,
         out: None,
         threads: 2,
+        code_version: None,
     };
     let mut it = args.iter();
     while let Some(a) = it.next() {
@@ -338,6 +339,10 @@ fn figures_command(args: &[String]) -> Result<(), String> {
                     Ok(n) if n >= 1 => n,
                     _ => return Err(format!("invalid `--threads` = {v:?}: must be >= 1")),
                 };
+            }
+            "--code-version" => {
+                let v = it.next().ok_or("`--code-version` needs a version")?;
+                opts.code_version = Some(v.clone());
             }
             other => return Err(format!("unknown option {other:?} for figures")),
         }

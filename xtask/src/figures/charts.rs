@@ -99,15 +99,24 @@ pub fn chart(figure: &Figure, study: &Study, results: &Results, fits: &[SeriesFi
             c.y_label = force_label.into();
             c.log_x = true;
             c.log_y = true;
+            let weights: Vec<f64> = fits
+                .iter()
+                .filter_map(|f| f.points.first().map(|p| p.weight))
+                .collect();
+            let differ = weights.windows(2).any(|w| (w[0] / w[1] - 1.0).abs() > 1e-9);
             for f in fits {
-                c.curves.push(curve(
+                let mut k = curve(
                     &f.series,
                     f.points
                         .iter()
                         .map(|p| (p.speed_ratio, p.force_mean, p.force_sd)),
-                ));
-                // Each series' own plateau M g (dotted) when the series
-                // differ in it.
+                );
+                // Each series' own plateau M g (dotted, its colour) when
+                // the series differ in it.
+                if differ {
+                    k.plateau = f.points.first().map(|p| p.weight);
+                }
+                c.curves.push(k);
             }
             let through = anchor(fits, true);
             c.slopes.push(Slope {
@@ -118,21 +127,27 @@ pub fn chart(figure: &Figure, study: &Study, results: &Results, fits: &[SeriesFi
             });
             if figure.id == "fig4a" {
                 c.slopes.push(Slope {
-                    label: "added mass; shock (α = 1): 1".into(),
+                    label: "shock (α = 1): slope 1".into(),
                     slope: 1.0,
                     through,
                     colour: 1,
                 });
                 c.slopes.push(Slope {
-                    label: "Poncelet: 2".into(),
+                    label: "Poncelet: slope 2".into(),
                     slope: 2.0,
                     through,
                     colour: 3,
                 });
             }
-            if let Some(p) = fits.first().and_then(|f| f.points.first()) {
-                c.hlines
-                    .push((p.weight, format!("M g ({})", fits[0].series)));
+            if differ {
+                c.title.push_str(" (dotted: each series' M g)");
+            } else if let Some(p) = fits.first().and_then(|f| f.points.first()) {
+                c.hlines.push((p.weight, "M g".into()));
+            }
+            if figure.id == "fig4a"
+                && let Some(model) = added_mass(study)
+            {
+                c.curves.push(model);
             }
         }
         Plot::Time => {
@@ -212,7 +227,7 @@ pub fn chart(figure: &Figure, study: &Study, results: &Results, fits: &[SeriesFi
                         .iter()
                         .map(|r| (r.force_ci95[0], r.force_ci95[1]))
                         .collect(),
-                    line: false,
+                    ..Curve::default()
                 });
             }
             if let Some(f) = fits.first() {
@@ -228,7 +243,7 @@ pub fn chart(figure: &Figure, study: &Study, results: &Results, fits: &[SeriesFi
                         .iter()
                         .map(|r| (r.time_ci95[0], r.time_ci95[1]))
                         .collect(),
-                    line: false,
+                    ..Curve::default()
                 });
             }
             c.hlines.push((4.0 / 3.0, "paper: 4/3".into()));
@@ -293,8 +308,8 @@ pub fn trace_panels(study: &Study, results: &Results) -> Vec<Chart> {
                 .zip(&tr.force)
                 .map(|(t, f)| (*t, f * scale))
                 .collect(),
-            errors: Vec::new(),
             line: true,
+            ..Curve::default()
         });
         c.marks.push(Mark {
             at: (s.time, 1.0),
@@ -311,4 +326,31 @@ pub fn trace_panels(study: &Study, results: &Results) -> Vec<Chart> {
         out.push(c);
     }
     out
+}
+
+/// The added-mass model's `F_max = A v0` (`intruder::models::AddedMass`,
+/// a half disk growing at `v_f = v_b`, without gravity: the closed form)
+/// for the first series' scene, in the same groups, over its speeds.
+fn added_mass(study: &Study) -> Option<Curve> {
+    let series = study.series.first()?;
+    let scene = series.scenes.first()?;
+    let g = scene.groups();
+    let model = intruder::models::AddedMass::new(
+        scene.bed.dimension,
+        scene.intruder_mass(),
+        scene.bed.density,
+        g.vb,
+        0.0,
+    );
+    let mut speeds: Vec<f64> = series.scenes.iter().map(|s| s.intruder.speed).collect();
+    speeds.dedup();
+    Some(Curve {
+        label: format!("added-mass model, v_f = v_b ({})", series.label),
+        points: speeds
+            .iter()
+            .map(|v| (g.speed(*v), g.force(model.closed_form(*v).force)))
+            .collect(),
+        line: true,
+        ..Curve::default()
+    })
 }

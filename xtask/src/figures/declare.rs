@@ -77,7 +77,7 @@ impl Scale {
         if self.quick {
             speeds(0.03, 5)
         } else {
-            speeds(1e-3, 10)
+            speeds(1e-3, 12)
         }
     }
     fn speeds_3d(&self) -> Vec<f64> {
@@ -186,7 +186,7 @@ pub fn studies(scale: Scale) -> Result<Vec<Study>, String> {
     // D = 14 does not fit the 23 d wide quick bed).
     let d3c = if q { 7.0 } else { 14.0 };
     let mut s3cd = Vec::new();
-    for g in [0.05, 0.1, 0.2] {
+    for g in [0.01, 1.0] {
         let bed = bed_2d(0.0, 1.0, 785.0, g, q)?;
         s3cd.push(series_2d(
             format!("g = {g}, σ_i/σ_g = 4"),
@@ -197,7 +197,7 @@ pub fn studies(scale: Scale) -> Result<Vec<Study>, String> {
         ));
     }
     let bed = bed_2d(0.0, 1.0, 785.0, 0.1, q)?;
-    for sigma in [1.0, 2.0, 8.0, 16.0] {
+    for sigma in [1.0, 2.0, 4.0, 8.0, 16.0] {
         s3cd.push(series_2d(
             format!("g = 0.1, σ_i/σ_g = {sigma}"),
             &bed,
@@ -246,23 +246,40 @@ pub fn studies(scale: Scale) -> Result<Vec<Study>, String> {
         traces: false,
     });
 
-    // Fig. 4c/d: 3D frictional Hertz (α = 1.5, μ = 0.5), D/d varied.
+    // Fig. 4c/d: 3D frictional Hertz (α = 1.5, μ = 0.5), D/d varied, under
+    // the present law (constant-rate dashpot, linear friction) and under
+    // Hertz–Mindlin with the restitution dashpot (e = 0.5, ν = 0.3) on its
+    // own bed.
     let bed3 = crate::beds::spec("3d20k:direct", q)?;
+    let mut mindlin = bed3.clone();
+    mindlin.law = contact_laws::LawSpec::hertz_mindlin(bed3.law.modulus, 0.5, 0.5, 0.3);
     let mut s4cd = Vec::new();
-    let sizes: &[f64] = if q { &[4.0] } else { &[5.0, 10.0] };
-    for &d in sizes {
+    let sizes: &[(f64, bool)] = if q {
+        &[(4.0, false), (4.0, true)]
+    } else {
+        &[(5.0, false), (10.0, false), (10.0, true)]
+    };
+    for &(d, hm) in sizes {
+        let bed = if hm { &mindlin } else { &bed3 };
         let mut scenes = Vec::new();
         for v in scale.speeds_3d() {
-            let mut s = ImpactSpec::paper_fig3a(bed3.grains, v);
-            s.bed = bed3.clone();
+            let mut s = ImpactSpec::paper_fig3a(bed.grains, v);
+            s.bed = bed.clone();
             s.intruder.diameter = d;
-            s.intruder.density = 4.0 * bed3.density;
+            s.intruder.density = 4.0 * bed.density;
             s.intruder.lateral = vec![0.5, 0.5];
             s.intruder.speed = v * s.vb();
             scenes.push(s);
         }
         s4cd.push(Series {
-            label: format!("3D, D = {d} d"),
+            label: format!(
+                "3D, D = {d} d, {}",
+                if hm {
+                    "Hertz–Mindlin e = 0.5"
+                } else {
+                    "present law"
+                }
+            ),
             scenes,
         });
     }

@@ -43,6 +43,10 @@ pub struct Options {
     pub out: Option<PathBuf>,
     /// Threads per run.
     pub threads: usize,
+    /// Use the runs stored under this engine version instead of the
+    /// present one (to redraw from runs made before a change; the report
+    /// names the version the runs came from).
+    pub code_version: Option<String>,
 }
 
 /// Runs the figure set and writes the figures and the report.
@@ -66,7 +70,11 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
             .map_or_else(|| out.join("runs"), |p| p.join("figure-runs"));
         RunStore::new(base)
     };
-    let version = runs::code_version(root);
+    let present = runs::code_version(root);
+    let version = opts.code_version.clone().unwrap_or_else(|| present.clone());
+    if version != present {
+        eprintln!("figures: using runs of engine {version} (the present engine is {present})");
+    }
     let mut studies = declare::studies(scale)?;
     if let Some(only) = &opts.only {
         let known: Vec<&str> = studies

@@ -33,6 +33,9 @@ pub struct Curve {
     pub errors: Vec<(f64, f64)>,
     /// Drawn as a line instead of markers.
     pub line: bool,
+    /// A horizontal plateau drawn dotted in the curve's colour (e.g. its
+    /// series' `M g`), without a legend entry.
+    pub plateau: Option<f64>,
 }
 
 /// A reference power law `y = y0 (x/x0)^slope`, dashed.
@@ -227,6 +230,7 @@ fn on<DB: DrawingBackend>(
             })
             .chain(c.marks.iter().map(|m| m.at.1))
             .chain(c.hlines.iter().map(|h| h.0))
+            .chain(c.curves.iter().filter_map(|k| k.plateau))
     };
     let (x0, x1) = range(xs(), c.log_x);
     let (y0, y1) = range(ys(), c.log_y);
@@ -304,6 +308,16 @@ where
                 .draw_series(curve.points.iter().zip(&curve.errors).map(|(p, e)| {
                     ErrorBar::new_vertical(p.0, e.0, p.1, e.1, colour.stroke_width(1), 8)
                 }))
+                .map_err(|e| err(&e))?;
+        }
+        if let Some(yv) = curve.plateau {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    vec![(x0, yv), (x1, yv)],
+                    2,
+                    5,
+                    colour.stroke_width(1),
+                ))
                 .map_err(|e| err(&e))?;
         }
         let shape = k / DATA.len() % 3;

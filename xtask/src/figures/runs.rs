@@ -159,10 +159,20 @@ fn thin(rec: &intruder::ImpactRecord) -> Trace {
     Trace { time, force }
 }
 
-/// The code version of the physics: the crate version and the git tree of
-/// `crates/` (with `-dirty` for uncommitted changes there or in
-/// `Cargo.lock`), so runs of different engine code are never mixed, while a
-/// change to the plotting alone (in `xtask`) reuses every run.
+/// The library crates whose sources make a run's physics.
+const ENGINE: [&str; 5] = [
+    "crates/contact-laws/src",
+    "crates/dem-core/src",
+    "crates/bed-prep/src",
+    "crates/intruder/src",
+    "crates/scaling-fit/src",
+];
+
+/// The code version of the physics: the crate version and a hash of the
+/// git trees of the library crates' sources ([`ENGINE`]), with `-dirty`
+/// for uncommitted changes there or in `Cargo.lock`. Runs of different
+/// engine code are never mixed, while a change to tests, the CLI or the
+/// plotting (in `xtask`) reuses every run.
 pub fn code_version(root: &Path) -> String {
     let git = |args: &[&str]| {
         std::process::Command::new("git")
@@ -174,19 +184,25 @@ pub fn code_version(root: &Path) -> String {
             .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
     };
     let version = env!("CARGO_PKG_VERSION");
-    match git(&["rev-parse", "--short=12", "HEAD:crates"]) {
-        Some(tree) => {
-            let dirty = git(&[
+    let trees: Option<Vec<String>> = ENGINE
+        .iter()
+        .map(|p| git(&["rev-parse", &format!("HEAD:{p}")]))
+        .collect();
+    match trees {
+        Some(trees) => {
+            let hash = bed_prep::fnv1a64(trees.join(" ").as_bytes());
+            let mut args = vec![
                 "status",
                 "--porcelain",
                 "--untracked-files=no",
                 "--",
-                "crates",
                 "Cargo.lock",
-            ])
-            .is_some_and(|s| !s.is_empty());
+            ];
+            args.extend(ENGINE);
+            let dirty = git(&args).is_some_and(|s| !s.is_empty());
             format!(
-                "{version}+crates:{tree}{}",
+                "{version}+engine:{:012x}{}",
+                hash >> 16,
                 if dirty { "-dirty" } else { "" }
             )
         }
