@@ -277,6 +277,78 @@ pub fn chart(figure: &Figure, study: &Study, results: &Results, fits: &[SeriesFi
             }
             c.hlines.push((1.0, "no bias: 1".into()));
         }
+        Plot::ExponentMap => {
+            c.x_label = "bed prestress ρ_g g d / E*".into();
+            c.y_label = "fitted F_max exponent (95 % CI)".into();
+            c.log_x = true;
+            // One curve per damping form: the series' label up to its comma.
+            let mut forms: Vec<(String, Curve)> = Vec::new();
+            for (series, f) in study.series.iter().zip(fits) {
+                let (Some(ff), Some(scene)) = (&f.force, series.scenes.first()) else {
+                    continue;
+                };
+                let b = &scene.bed;
+                let prestress = b.density * b.gravity / b.law.modulus;
+                let form = series.label.split(',').next().unwrap_or("").to_string();
+                let entry = match forms.iter_mut().find(|x| x.0 == form) {
+                    Some(e) => e,
+                    None => {
+                        forms.push((
+                            form.clone(),
+                            Curve {
+                                label: form.clone(),
+                                ..Curve::default()
+                            },
+                        ));
+                        forms.last_mut().expect("pushed")
+                    }
+                };
+                entry.1.points.push((prestress, ff.exponent));
+                let [lo, hi] = ff.exponent_ci95;
+                entry.1.errors.push(if lo.is_finite() && hi.is_finite() {
+                    (lo, hi)
+                } else {
+                    (ff.exponent, ff.exponent)
+                });
+            }
+            c.curves = forms.into_iter().map(|f| f.1).collect();
+            c.hlines.push((4.0 / 3.0, "paper: 4/3".into()));
+            c.hlines.push((1.2, "shock: 2α/(α+1) = 6/5".into()));
+            c.hlines.push((2.0, "Poncelet: 2".into()));
+        }
+        Plot::Boundary => {
+            c.x_label = "bed width / D".into();
+            c.y_label = force_label.into();
+            c.log_y = true;
+            for (series, done) in study.series.iter().zip(results) {
+                let mut by: Vec<(f64, Vec<f64>)> = Vec::new();
+                for (d, sc) in done.iter().zip(&series.scenes) {
+                    let Some(s) = d.summary.as_ref().filter(|_| d.failure.is_none()) else {
+                        continue;
+                    };
+                    let w = sc.bed.width / sc.intruder.diameter;
+                    match by.iter_mut().find(|x| x.0 == w) {
+                        Some(x) => x.1.push(s.force),
+                        None => by.push((w, vec![s.force])),
+                    }
+                }
+                by.sort_by(|a, b| a.0.total_cmp(&b.0));
+                c.curves.push(curve(
+                    &series.label,
+                    by.into_iter().map(|(w, f)| {
+                        let n = f.len() as f64;
+                        let m = f.iter().sum::<f64>() / n;
+                        let sd = if f.len() > 1 {
+                            (f.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+                        } else {
+                            f64::NAN
+                        };
+                        (w, m, sd)
+                    }),
+                ));
+            }
+            c.legend = Corner::MiddleRight;
+        }
         Plot::Traces => unreachable!("traces are drawn by `trace_panels`"),
     }
     c

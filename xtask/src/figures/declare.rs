@@ -20,6 +20,11 @@ pub enum Plot {
     RawOverSmoothed,
     /// `F(t)` of each run, early-stage and global maxima marked.
     Traces,
+    /// The fitted `F_max` exponent with its CI against the bed's
+    /// prestress `ρ_g g d/E*`, one curve per damping form.
+    ExponentMap,
+    /// `F_max/unit` against the bed's width over `D`, one curve per speed.
+    Boundary,
 }
 
 /// A figure: its file name, title and what it shows.
@@ -55,6 +60,9 @@ pub struct Study {
     pub figures: Vec<Figure>,
     /// Keep each run's `F(t)` (for [`Plot::Traces`]).
     pub traces: bool,
+    /// Its series are speed sweeps, fitted by the protocol (not for
+    /// traces or studies at fixed speeds).
+    pub fitted: bool,
 }
 
 /// Speeds `v0/v_b`: log-spaced from `from` to 1, `count` of them.
@@ -180,6 +188,7 @@ pub fn studies(scale: Scale) -> Result<Vec<Study>, String> {
             fig("raw_over_smoothed", "Raw over smoothed F_max (smoothing: two grain contact times)", Plot::RawOverSmoothed),
         ],
         traces: false,
+        fitted: true,
     });
 
     // Fig. 3c/d: D = 14, μ = 0, α = 1; g and σ_i varied (quick: D = 7, as
@@ -215,6 +224,7 @@ pub fn studies(scale: Scale) -> Result<Vec<Study>, String> {
             fig("fig3d", "Fig. 3d: F_max at v0 = v_b against intruder density", Plot::ForceVsDensity),
         ],
         traces: false,
+        fitted: true,
     });
 
     // Fig. 4a/b: frictionless Hookean runs, K over two decades and two D.
@@ -244,6 +254,7 @@ pub fn studies(scale: Scale) -> Result<Vec<Study>, String> {
             fig("fig4b", "Fig. 4b: 2D frictionless Hookean, K and D varied", Plot::Time),
         ],
         traces: false,
+        fitted: true,
     });
 
     // Fig. 4c/d: 3D frictional Hertz (α = 1.5, μ = 0.5), D/d varied, under
@@ -293,6 +304,104 @@ pub fn studies(scale: Scale) -> Result<Vec<Study>, String> {
             fig("running_3d", "Running exponent, 3D", Plot::Running),
         ],
         traces: false,
+        fitted: true,
+    });
+
+    // The 3D exponent map: the F_max exponent against the bed's prestress
+    // ρ_g g d/E* (g from 0.01 to 10: 1e-6 … 1e-3) under the present law,
+    // and at g = 1 under the two other damping forms. 5,000-sphere beds
+    // (quick: 1,500) and D = 5 d: each g is its own bed, settled in
+    // minutes, where the 100,000-sphere bed takes half an hour.
+    let n_map = if q { 1_500 } else { 5_000 };
+    let d_map = if q { 4.0 } else { 5.0 };
+    let gravities: &[f64] = if q {
+        &[0.1, 1.0]
+    } else {
+        &[0.01, 0.1, 1.0, 10.0]
+    };
+    let mut smap = Vec::new();
+    let base_map = BedSpec::paper_3d(n_map);
+    let mut map_beds: Vec<(String, BedSpec)> = Vec::new();
+    for &g in gravities {
+        let mut b = base_map.clone();
+        b.gravity = g;
+        map_beds.push((format!("constant-rate, g = {g}"), b));
+    }
+    let mut hv = base_map.clone();
+    hv.law.damping = contact_laws::DampingForm::HertzViscous;
+    map_beds.push(("LAMMPS-Hertz (same γ_n), g = 1".into(), hv));
+    let mut rest = base_map.clone();
+    // The restitution dashpot with the present friction (linear spring and
+    // its dashpot γ_t, without which a deep frictional bed rings).
+    rest.law = contact_laws::LawSpec {
+        mu: base_map.law.mu,
+        tangential: base_map.law.tangential,
+        stiffness_ratio: base_map.law.stiffness_ratio,
+        gamma_t: base_map.law.gamma_t,
+        ..contact_laws::LawSpec::with_restitution(base_map.law.modulus, 1.5, 0.5)
+    };
+    map_beds.push(("restitution e = 0.5, g = 1".into(), rest));
+    for (label, bed) in map_beds {
+        let mut scenes = Vec::new();
+        for v in scale.speeds_3d() {
+            let mut s = ImpactSpec::paper_fig3a(bed.grains, v);
+            s.bed = bed.clone();
+            s.intruder.diameter = d_map;
+            s.intruder.density = 4.0 * bed.density;
+            s.intruder.lateral = vec![0.5, 0.5];
+            s.intruder.speed = v * s.vb();
+            scenes.push(s);
+        }
+        smap.push(Series { label, scenes });
+    }
+    out.push(Study {
+        name: "map3d",
+        claim: "where the 4/3 law holds in 3D: the F_max exponent against the bed's prestress and the damping form",
+        series: smap,
+        figures: vec![fig(
+            "map3d",
+            "3D exponent map: F_max exponent against prestress ρ_g g d/E* and damping form",
+            Plot::ExponentMap,
+        )],
+        traces: false,
+        fitted: true,
+    });
+
+    // Boundary check: the same scene on beds of 2,500 … 20,000 disks (the
+    // paper's aspect: width sqrt(1.3 N), depth about as much), at three
+    // speeds (quick: 200 and 400 disks).
+    let sizes: &[usize] = if q {
+        &[200, 400]
+    } else {
+        &[2_500, 5_000, 10_000, 20_000]
+    };
+    let mut sb = Vec::new();
+    for v in [0.01, 0.1, 1.0] {
+        let mut scenes = Vec::new();
+        for &n in sizes {
+            let mut bed = bed_2d(0.0, 1.0, 785.0, 0.1, q)?;
+            bed.grains = n;
+            bed.width = BedSpec::paper_2d(n).width;
+            for p in scale.positions_2d() {
+                scenes.push(scene_2d(&bed, if q { 5.0 } else { 7.0 }, 4.0, v, p));
+            }
+        }
+        sb.push(Series {
+            label: format!("v0/v_b = {v}"),
+            scenes,
+        });
+    }
+    out.push(Study {
+        name: "boundary",
+        claim: "the result does not depend on the bed once it is wide and deep enough (2D, D = 7 d, μ = 0, α = 1)",
+        series: sb,
+        figures: vec![fig(
+            "boundary",
+            "Boundary check: F_max against bed width (2D, D = 7 d; depth grows with it)",
+            Plot::Boundary,
+        )],
+        traces: false,
+        fitted: false,
     });
 
     // F(t) with the early-stage and global maxima, past the early stage.
@@ -323,11 +432,14 @@ pub fn studies(scale: Scale) -> Result<Vec<Study>, String> {
         series: traces,
         figures: vec![fig("traces", "F(t) past the early stage: early-stage peak and global maximum", Plot::Traces)],
         traces: true,
+        fitted: false,
     });
     // Run order: the paper's main figure first, then the traces and the 3D
     // set, then the rest (a long full run that is stopped early has the
     // most telling studies done).
-    const ORDER: [&str; 5] = ["fig3ab", "traces", "fig4cd", "fig4ab", "fig3cd"];
+    const ORDER: [&str; 7] = [
+        "fig3ab", "traces", "fig4cd", "fig4ab", "fig3cd", "map3d", "boundary",
+    ];
     out.sort_by_key(|s| {
         ORDER
             .iter()

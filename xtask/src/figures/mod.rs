@@ -149,7 +149,7 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
                 }
             }
         }
-        if s.study.name == "traces" {
+        if !s.study.fitted {
             continue;
         }
         for fit in &s.fits {

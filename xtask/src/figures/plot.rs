@@ -363,7 +363,7 @@ where
             });
     }
     for (k, (yv, label)) in c.hlines.iter().enumerate() {
-        let colour = REFERENCE[(k + 2) % REFERENCE.len()];
+        let colour = REFERENCE[k % REFERENCE.len()];
         chart
             .draw_series(DashedLineSeries::new(
                 vec![(x0, *yv), (x1, *yv)],

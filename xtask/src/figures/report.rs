@@ -79,7 +79,7 @@ pub fn write(
         "| study | series | points used | F_max exponent ± se [95 % CI] | paper's 4/3 | t_max exponent ± se [95 % CI] | paper's −2/3 |\n|---|---|---:|---|---|---|---|"
     );
     let mut sentences = Vec::new();
-    for sec in sections.iter().filter(|x| x.study.name != "traces") {
+    for sec in sections.iter().filter(|x| x.study.fitted) {
         for f in &sec.fits {
             match (&f.force, &f.time) {
                 (Some(ff), Some(tf)) => {
@@ -161,9 +161,16 @@ pub fn write(
             let _ = writeln!(s, "  - {f}");
         }
     }
+    let _ = writeln!(
+        s,
+        "\n## Not in this set\n\nFrom the figure list of the design notes, not drawn yet: the synthetic photoelastic Fig. 1 and the virtual experiment in SI units. The 3D exponent map covers prestress 1e-6 … 1e-3 (not 1e-7: a bed at g = 1e-3 settles in about a million steps) and the damping forms on 5,000-sphere beds at D = 5 d, not D/d. Fig. 4c/d varies D/d by 2× (5 and 10 on the 20,000-sphere bed), not the 5× asked: larger D needs the 100,000-sphere bed, whose impacts cost minutes each.\n"
+    );
     // The figures, study by study.
     for sec in sections {
         let _ = writeln!(s, "\n## {}: {}\n", sec.study.name, sec.study.claim);
+        if sec.study.name == "fig4ab" {
+            let _ = writeln!(s, "{}\n", collapse(&sec.fits));
+        }
         for fig in &sec.figures {
             let _ = writeln!(
                 s,
@@ -220,4 +227,39 @@ pub fn write(
         let _ = writeln!(s, "\n</details>");
     }
     s
+}
+
+/// The collapse score of the series' off-plateau means
+/// (`scaling_fit::collapse_score`: RMS of `log10 F̂` about one power law).
+fn collapse(fits: &[SeriesFit]) -> String {
+    let series: Vec<(Vec<f64>, Vec<f64>)> = fits
+        .iter()
+        .map(|f| {
+            let used: Vec<_> = f
+                .points
+                .iter()
+                .filter(|p| !p.plateau && !p.above_range)
+                .collect();
+            (
+                used.iter().map(|p| p.speed_ratio).collect(),
+                used.iter().map(|p| p.force_mean).collect(),
+            )
+        })
+        .filter(|s: &(Vec<f64>, Vec<f64>)| !s.0.is_empty())
+        .collect();
+    match scaling_fit::collapse_score(&series) {
+        Ok((all, each)) => {
+            let parts: Vec<String> = fits
+                .iter()
+                .zip(&each)
+                .map(|(f, e)| format!("{} {e:.3}", f.series))
+                .collect();
+            format!(
+                "**Collapse** of F_max/(K D) against v0/v_b (points off the plateau, ≤ v_b): RMS of log10 F̂ about one power law fitted to all of them = {all:.3} decades ({:.0} %); per series: {}.",
+                (10f64.powf(all) - 1.0) * 100.0,
+                parts.join(", ")
+            )
+        }
+        Err(e) => format!("**Collapse:** not computed ({e})."),
+    }
 }
