@@ -18,6 +18,7 @@
 
 mod charts;
 mod declare;
+mod photoelastic;
 mod plot;
 mod report;
 mod runs;
@@ -77,10 +78,11 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
     }
     let mut studies = declare::studies(scale)?;
     if let Some(only) = &opts.only {
-        let known: Vec<&str> = studies
+        let mut known: Vec<&str> = studies
             .iter()
             .flat_map(|s| s.figures.iter().map(|f| f.id))
             .collect();
+        known.push("fig1");
         if let Some(bad) = only.iter().find(|o| !known.contains(&o.as_str())) {
             return Err(format!(
                 "unknown figure `{bad}` in --only: must be one of {}",
@@ -128,8 +130,29 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
             figures: drawn,
         });
     }
+    // Fig. 1: synthetic photoelastic frames (two short runs, not stored).
+    let mut extra = Vec::new();
+    if opts
+        .only
+        .as_ref()
+        .is_none_or(|o| o.iter().any(|x| x == "fig1"))
+    {
+        let bed = declare::bed_2d(0.0, 1.0, 785.0, 0.1, opts.quick)?;
+        let mut spec = intruder::ImpactSpec::paper_fig3a(bed.grains, 0.1);
+        spec.bed = bed;
+        spec.intruder.diameter = if opts.quick { 5.0 } else { 7.0 };
+        spec.intruder.speed = 0.1 * spec.vb();
+        let text = photoelastic::make(&spec, &out.join("fig1"), &out.join("fig1-snapshots"))?;
+        eprintln!("  wrote {}.svg and .png", out.join("fig1").display());
+        extra.push(report::Extra {
+            id: "fig1",
+            title: "Fig. 1 (ours): synthetic photoelastic frames around t_max, 2D".into(),
+            text,
+        });
+    }
     let text = report::write(
         &sections,
+        &extra,
         &version,
         opts.quick,
         &rules,
@@ -161,6 +184,14 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
                     fit.series,
                     fit.error.as_deref().unwrap_or("non-finite exponent")
                 )),
+            }
+        }
+    }
+    for e in &extra {
+        for ext in ["svg", "png"] {
+            let p = out.join(format!("{}.{ext}", e.id));
+            if !p.metadata().is_ok_and(|m| m.len() > 0) {
+                problems.push(format!("{} is missing", p.display()));
             }
         }
     }

@@ -208,7 +208,8 @@ pub fn draw_grid(charts: &[Chart], columns: usize, stem: &Path) -> Result<(), St
     Ok(())
 }
 
-fn on<DB: DrawingBackend>(
+/// Draws `c` on `root` (one panel).
+pub fn on<DB: DrawingBackend>(
     root: DrawingArea<DB, plotters::coord::Shift>,
     c: &Chart,
 ) -> Result<(), String> {

@@ -43,9 +43,20 @@ fn verdict(f: &PowerLawFit, paper: f64) -> &'static str {
     }
 }
 
+/// A figure outside the studies, with its own description.
+pub struct Extra {
+    /// File stem.
+    pub id: &'static str,
+    /// Title.
+    pub title: String,
+    /// What produced it.
+    pub text: String,
+}
+
 /// The report's text.
 pub fn write(
     sections: &[Section],
+    extra: &[Extra],
     version: &str,
     quick: bool,
     rules: &Rules,
@@ -163,8 +174,15 @@ pub fn write(
     }
     let _ = writeln!(
         s,
-        "\n## Not in this set\n\nFrom the figure list of the design notes, not drawn yet: the synthetic photoelastic Fig. 1 and the virtual experiment in SI units. The 3D exponent map covers prestress 1e-6 … 1e-3 (not 1e-7: a bed at g = 1e-3 settles in about a million steps) and the damping forms on 5,000-sphere beds at D = 5 d, not D/d. Fig. 4c/d varies D/d by 2× (5 and 10 on the 20,000-sphere bed), not the 5× asked: larger D needs the 100,000-sphere bed, whose impacts cost minutes each.\n"
+        "\n## Not in this set\n\nFrom the figure list of the design notes, not drawn yet: the virtual experiment in SI units. The 3D exponent map covers prestress 1e-6 … 1e-3 (not 1e-7: a bed at g = 1e-3 settles in about a million steps) and the damping forms on 5,000-sphere beds at D = 5 d, not D/d. Fig. 4c/d varies D/d by 2× (5 and 10 on the 20,000-sphere bed), not the 5× asked: larger D needs the 100,000-sphere bed, whose impacts cost minutes each.\n"
     );
+    for e in extra {
+        let _ = writeln!(
+            s,
+            "\n## {}\n\n![{}]({}.png)\n\n{} ([SVG]({}.svg))\n",
+            e.title, e.title, e.id, e.text, e.id
+        );
+    }
     // The figures, study by study.
     for sec in sections {
         let _ = writeln!(s, "\n## {}: {}\n", sec.study.name, sec.study.claim);
