@@ -74,6 +74,28 @@ pub fn write(
             ""
         }
     );
+    // What the runs cost: their own wall times (a run read back from the
+    // store keeps the time it took when it was made).
+    let (mut w2, mut w3, mut n2, mut n3) = (0.0, 0.0, 0usize, 0usize);
+    for sec in sections {
+        for (series, done) in sec.study.series.iter().zip(&sec.results) {
+            for (d, sc) in done.iter().zip(&series.scenes) {
+                if let Some(r) = &d.summary {
+                    if sc.bed.dimension == 2 {
+                        w2 += r.wall_seconds;
+                        n2 += 1;
+                    } else {
+                        w3 += r.wall_seconds;
+                        n3 += 1;
+                    }
+                }
+            }
+        }
+    }
+    let _ = writeln!(
+        s,
+        "**Cost.** The {n2} 2D runs took {w2:.0} s and the {n3} 3D runs {w3:.0} s of wall time on 2 threads when they were made (the beds' making not included: see `BENCHMARKS.md`); this call took {seconds:.0} s, reading finished runs back from the store.\n"
+    );
     let _ = writeln!(
         s,
         "## Measurement protocol (fixed before any exponent was looked at)\n"
