@@ -317,9 +317,11 @@ pub fn chart(figure: &Figure, study: &Study, results: &Results, fits: &[SeriesFi
             c.hlines.push((2.0, "Poncelet: 2".into()));
         }
         Plot::Boundary => {
-            c.x_label = "bed width / D".into();
-            c.y_label = force_label.into();
-            c.log_y = true;
+            // Each speed relative to its own value on the widest bed, so
+            // that a dependence on the bed shows as a departure from 1.
+            c.x_label = "bed width / D (depth grows with it)".into();
+            c.y_label = "F_max / F_max on the widest bed".into();
+            c.log_x = true;
             for (series, done) in study.series.iter().zip(results) {
                 let mut by: Vec<(f64, Vec<f64>)> = Vec::new();
                 for (d, sc) in done.iter().zip(&series.scenes) {
@@ -333,21 +335,29 @@ pub fn chart(figure: &Figure, study: &Study, results: &Results, fits: &[SeriesFi
                     }
                 }
                 by.sort_by(|a, b| a.0.total_cmp(&b.0));
+                let stats = |f: &[f64]| {
+                    let n = f.len() as f64;
+                    let m = f.iter().sum::<f64>() / n;
+                    let sd = if f.len() > 1 {
+                        (f.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+                    } else {
+                        f64::NAN
+                    };
+                    (m, sd)
+                };
+                let Some(reference) = by.last().map(|x| stats(&x.1).0) else {
+                    continue;
+                };
                 c.curves.push(curve(
                     &series.label,
-                    by.into_iter().map(|(w, f)| {
-                        let n = f.len() as f64;
-                        let m = f.iter().sum::<f64>() / n;
-                        let sd = if f.len() > 1 {
-                            (f.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-                        } else {
-                            f64::NAN
-                        };
-                        (w, m, sd)
+                    by.iter().map(|(w, f)| {
+                        let (m, sd) = stats(f);
+                        (*w, m / reference, sd / reference)
                     }),
                 ));
             }
-            c.legend = Corner::MiddleRight;
+            c.hlines.push((1.0, "no dependence on the bed".into()));
+            c.legend = Corner::LowerLeft;
         }
         Plot::Traces => unreachable!("traces are drawn by `trace_panels`"),
     }
