@@ -263,7 +263,12 @@ pub fn studies(scale: Scale) -> Result<Vec<Study>, String> {
     // own bed.
     let bed3 = crate::beds::spec("3d20k:direct", q)?;
     let mut mindlin = bed3.clone();
-    mindlin.law = contact_laws::LawSpec::hertz_mindlin(bed3.law.modulus, 0.5, 0.5, 0.3);
+    // With the tangential dashpot (x_γt = 0.5, as LAMMPS's
+    // `damping tsuji` applies it): without one a deep frictional bed rings.
+    mindlin.law = contact_laws::LawSpec {
+        tangential_damping: Some(0.5),
+        ..contact_laws::LawSpec::hertz_mindlin(bed3.law.modulus, 0.5, 0.5, 0.3)
+    };
     let mut s4cd = Vec::new();
     let sizes: &[(f64, bool)] = if q {
         &[(4.0, false), (4.0, true)]
