@@ -81,32 +81,20 @@ fn contrasts_and_exponents_at_the_edges() {
     // An intruder 1e4 times stiffer than the grains: dt follows the stiffer
     // contact.
     let base = BedSpec::paper_2d(300).law;
-    let default_bed = bed_spec(base.clone());
+    let default_bed = bed_spec(base);
     let bed = make(&default_bed);
     let mut stiff = scene(&default_bed, 0.1);
     stiff.intruder.law = Some(LawSpec {
         modulus: 1e4 * base.modulus,
-        ..base.clone()
+        ..base
     });
     let rec = run_impact(&stiff, &bed, Parallelism::Threads(2)).unwrap();
     sound(&rec, "intruder 1e4 stiffer");
 
     // α = 2.5 and μ = 10, each on its own bed.
     for (label, law) in [
-        (
-            "α = 2.5",
-            LawSpec {
-                alpha: 2.5,
-                ..base.clone()
-            },
-        ),
-        (
-            "μ = 10",
-            LawSpec {
-                mu: 10.0,
-                ..base.clone()
-            },
-        ),
+        ("α = 2.5", LawSpec { alpha: 2.5, ..base }),
+        ("μ = 10", LawSpec { mu: 10.0, ..base }),
     ] {
         let bs = bed_spec(law);
         let bed = match settle::<Dim2>(&bs, Parallelism::Threads(2), |_| {}) {
