@@ -212,7 +212,10 @@ pub fn chart(figure: &Figure, study: &Study, results: &Results, fits: &[SeriesFi
         Plot::Running => {
             c.x_label = "v0 / v_b (window centre)".into();
             c.y_label = "local exponent d ln F_max / d ln v0 (and of t_max)".into();
-            c.legend = Corner::MiddleRight;
+            // A window of three single runs has one degree of freedom (t =
+            // 12.7): the range is fixed so that the exponents stay readable.
+            c.legend = Corner::LowerRight;
+            c.y_range = Some((-3.0, 3.5));
             c.log_x = true;
             for f in fits {
                 c.curves.push(Curve {

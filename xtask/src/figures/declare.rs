@@ -145,6 +145,15 @@ fn series_2d(label: String, bed: &BedSpec, d: f64, sigma_i: f64, scale: Scale) -
     Series { label, scenes }
 }
 
+/// Lateral positions of the 3D runs: three (quick: the centre only).
+fn positions_3d(quick: bool) -> Vec<Vec<f64>> {
+    if quick {
+        vec![vec![0.5, 0.5]]
+    } else {
+        vec![vec![0.5, 0.5], vec![0.3, 0.3], vec![0.7, 0.6]]
+    }
+}
+
 fn fig(id: &'static str, title: &str, plot: Plot) -> Figure {
     Figure {
         id,
@@ -283,9 +292,12 @@ pub fn studies(scale: Scale) -> Result<Vec<Study>, String> {
             s.bed = bed.clone();
             s.intruder.diameter = d;
             s.intruder.density = 4.0 * bed.density;
-            s.intruder.lateral = vec![0.5, 0.5];
             s.intruder.speed = v * s.vb();
-            scenes.push(s);
+            for p in positions_3d(q) {
+                let mut s = s.clone();
+                s.intruder.lateral = p;
+                scenes.push(s);
+            }
         }
         s4cd.push(Series {
             label: format!(
@@ -353,9 +365,12 @@ pub fn studies(scale: Scale) -> Result<Vec<Study>, String> {
             s.bed = bed.clone();
             s.intruder.diameter = d_map;
             s.intruder.density = 4.0 * bed.density;
-            s.intruder.lateral = vec![0.5, 0.5];
             s.intruder.speed = v * s.vb();
-            scenes.push(s);
+            for p in positions_3d(q) {
+                let mut s = s.clone();
+                s.intruder.lateral = p;
+                scenes.push(s);
+            }
         }
         smap.push(Series { label, scenes });
     }

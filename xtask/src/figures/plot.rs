@@ -87,6 +87,8 @@ pub struct Chart {
     pub vlines: Vec<(f64, String)>,
     /// Where the legend goes.
     pub legend: Corner,
+    /// A fixed y range (error bars beyond it are cut at the frame).
+    pub y_range: Option<(f64, f64)>,
 }
 
 /// A legend position.
@@ -99,8 +101,8 @@ pub enum Corner {
     LowerLeft,
     /// Upper right.
     UpperRight,
-    /// Middle of the right edge.
-    MiddleRight,
+    /// Lower right.
+    LowerRight,
 }
 
 const DATA: [RGBColor; 8] = [
@@ -234,7 +236,7 @@ pub fn on<DB: DrawingBackend>(
             .chain(c.curves.iter().filter_map(|k| k.plateau))
     };
     let (x0, x1) = range(xs(), c.log_x);
-    let (y0, y1) = range(ys(), c.log_y);
+    let (y0, y1) = c.y_range.unwrap_or_else(|| range(ys(), c.log_y));
     match (c.log_x, c.log_y) {
         (true, true) => body(
             root,
@@ -418,7 +420,7 @@ where
             Corner::UpperLeft => SeriesLabelPosition::UpperLeft,
             Corner::LowerLeft => SeriesLabelPosition::LowerLeft,
             Corner::UpperRight => SeriesLabelPosition::UpperRight,
-            Corner::MiddleRight => SeriesLabelPosition::MiddleRight,
+            Corner::LowerRight => SeriesLabelPosition::LowerRight,
         })
         .label_font(("sans-serif", 14))
         .background_style(WHITE.mix(0.85))
