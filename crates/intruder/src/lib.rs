@@ -16,6 +16,7 @@ pub mod extract;
 pub mod models;
 pub mod run;
 pub mod scene;
+pub mod stability;
 pub mod suggest;
 
 pub use early::{EarlyEnd, EarlyRule, EarlyStage};

@@ -25,6 +25,7 @@ use crate::early::{EarlyEnd, EarlyRule, EarlyStage};
 use crate::error::ImpactError;
 use crate::extract::{Extraction, Sample, extract};
 use crate::scene::ImpactSpec;
+use crate::stability::step_limit;
 
 /// Why a run ended.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -433,6 +434,24 @@ fn impact<S: Space, L: ContactLaw<S>>(
         Err(e) => return Err(e.into()),
         Ok(_) => energy_error,
     };
+    // An instability with the step beyond the stability bound of the
+    // contacts at that moment is named as such (see `crate::stability`).
+    let failure = failure.map(|e| {
+        let intruder_law = spec.intruder.law.as_ref().unwrap_or(&spec.bed.law);
+        match (&e, step_limit(&sim, &spec.bed.law, intruder_law)) {
+            (dem_core::DemError::Unstable { step, time, .. }, Some(l)) if dt > l.limit() => {
+                dem_core::DemError::Unstable {
+                    step: *step,
+                    time: *time,
+                    quantity: "time step too large for the stiffest contacts (limit ≈ min(sqrt(2 m/Σk), m/Ση) over the bodies, Gershgorin): dt",
+                    value: dt,
+                    limit: l.limit(),
+                    ids: vec![l.id],
+                }
+            }
+            _ => e,
+        }
+    });
     if let Some(e) = snapshot_error {
         return Err(e.into());
     }

@@ -8,7 +8,8 @@
 //! v0/v_b from 1e-4 to 1; an intruder 1e4 times stiffer than the grains;
 //! α = 2.5; μ = 10; normal damping from none (γ_n = 0) to critical
 //! (ζ = 1). Beyond (ζ = 4.3) the explicit dashpot goes unstable at
-//! dt = t_c/50 and the run stops on the energy watch.
+//! dt = t_c/50: the run stops on the energy watch, named as a time step
+//! beyond the contacts' stability bound.
 
 use bed_prep::{Bed, BedSpec, settle};
 
@@ -136,7 +137,9 @@ fn contrasts_and_exponents_at_the_edges() {
             partial,
         }) => {
             let d = diagnostic.to_string();
-            assert!(d.contains("energy"), "{d}");
+            // Named as a step beyond the dashpots' stability bound (here
+            // dt = 1.41e-3 against 9.7e-4: a grain with several contacts).
+            assert!(d.contains("time step too large"), "{d}");
             assert!(!partial.samples.is_empty());
             eprintln!("ζ = 4.3: {d}");
         }
