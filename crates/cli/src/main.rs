@@ -343,6 +343,9 @@ fn run(cli: Cli) -> Result<(), String> {
                 }
                 spec.intruder.speed = r * spec.vb();
             }
+            for w in intruder::envelope::check(&spec) {
+                eprintln!("granimpact: warning: {w}");
+            }
             let mut times = snapshots;
             if let Some(bad) = times.iter().find(|t| !(t.is_finite() && **t >= 0.0)) {
                 return Err(format!(

@@ -205,6 +205,18 @@ pub fn run(
             None => format!("{}: {e}", spec.display()),
         }
     })?;
+    // Each bound of the tested envelope the sweep crosses, once, with how
+    // many of its scenes cross it.
+    let mut crossed: Vec<(&'static str, String, usize)> = Vec::new();
+    for w in all.iter().flat_map(intruder::envelope::check) {
+        match crossed.iter_mut().find(|(f, _, _)| *f == w.field) {
+            Some(c) => c.2 += 1,
+            None => crossed.push((w.field, w.to_string(), 1)),
+        }
+    }
+    for (_, w, count) in &crossed {
+        eprintln!("granimpact: warning: {count} scene(s) {w}");
+    }
     let (k, n) = parse_shard(shard)?;
     if jobs == 0 {
         return Err("invalid `--jobs` = 0: must be >= 1".into());

@@ -131,6 +131,32 @@ fn impact_runs_and_writes_its_outputs() {
     assert!(summary.get("incomplete").is_none());
     // The run's own wall time (issue 13: it was written as 0).
     assert!(summary["wall_seconds"].as_f64().unwrap() > 0.0, "{summary}");
+    assert!(
+        !t.contains("warning"),
+        "the default scene is in the envelope: {t}"
+    );
+
+    // A step beyond the tested t_c/50 runs, with a warning naming the bound.
+    let coarse = dir.join("coarse.toml");
+    let text_scene = std::fs::read_to_string(&scene).unwrap();
+    assert!(text_scene.contains("dt_fraction = 0.02\n"), "{text_scene}");
+    std::fs::write(
+        &coarse,
+        text_scene.replacen("dt_fraction = 0.02\n", "dt_fraction = 0.025\n", 1),
+    )
+    .unwrap();
+    let out = bin()
+        .args(["impact", "--scene", coarse.to_str().unwrap()])
+        .args(["--out", dir.join("coarse").to_str().unwrap()])
+        .env("GRANIMPACT_CACHE", dir.join("cache"))
+        .output()
+        .unwrap();
+    let t = text(&out);
+    assert!(out.status.success(), "{t}");
+    assert!(
+        t.contains("warning: outside the tested envelope: dt_fraction = 2.5"),
+        "{t}"
+    );
 
     // An overlap limit of 2 % of a diameter at v0/v_b = 0.5 is crossed in
     // the first collisions: the run stops with a diagnostic, keeps its

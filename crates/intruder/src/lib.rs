@@ -10,6 +10,7 @@
 //! dimensionless groups.
 
 pub mod early;
+pub mod envelope;
 pub mod error;
 pub mod experiment;
 pub mod extract;

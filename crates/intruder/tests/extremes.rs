@@ -10,6 +10,9 @@
 //! (ζ = 1). Beyond (ζ = 4.3) the explicit dashpot goes unstable at
 //! dt = t_c/50: the run stops on the energy watch, named as a time step
 //! beyond the contacts' stability bound.
+//!
+//! The envelope is written down in `intruder::envelope`, which warns about a
+//! scene outside it.
 
 use bed_prep::{Bed, BedSpec, settle};
 
