@@ -160,7 +160,8 @@ mod tests {
             s.intruder.speed = v * s.vb();
             assert!(check(&s).is_empty(), "{v}: {:?}", check(&s));
         }
-        let cases: Vec<(&str, Box<dyn Fn(&mut ImpactSpec)>)> = vec![
+        type Change = Box<dyn Fn(&mut ImpactSpec)>;
+        let cases: Vec<(&str, Change)> = vec![
             ("v0/v_b", Box::new(|s| s.intruder.speed = 2.0 * s.vb())),
             ("v0/v_b", Box::new(|s| s.intruder.speed = 1e-5 * s.vb())),
             ("bed.law.alpha", Box::new(|s| s.bed.law.alpha = 3.0)),
