@@ -38,6 +38,7 @@ mod lammps;
 mod lammps_laws;
 mod laws;
 mod scenes;
+mod tradeoff;
 
 use std::path::Path;
 use std::process::{Command, ExitCode};
@@ -116,6 +117,7 @@ fn main() -> ExitCode {
         Some("lammps-laws") => lammps_laws::check().map(|r| println!("{r}")),
         Some("beds") => beds_command(&args[1..]),
         Some("figures") => figures_command(&args[1..]),
+        Some("tradeoff") => tradeoff_command(&args[1..]),
         Some("beds-one") => {
             let quick = args.iter().any(|a| a == "--quick");
             match args.get(1) {
@@ -127,7 +129,7 @@ fn main() -> ExitCode {
             }
         }
         _ => Err(
-            "usage: cargo xtask figures [--quick] [--only fig3a,…] [--out DIR] [--threads N] [--code-version V] | beds [--quick] [--only …] [--compare-derived] | lammps-laws | bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write] [--laws [--repeats R]]".into(),
+            "usage: cargo xtask figures [--quick] [--only fig3a,…] [--out DIR] [--threads N] [--code-version V] | tradeoff [--quick] [--out DIR] [--threads N] | beds [--quick] [--only …] [--compare-derived] | lammps-laws | bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write] [--laws [--repeats R]]".into(),
         ),
     };
     match result {
@@ -352,6 +354,37 @@ fn figures_command(args: &[String]) -> Result<(), String> {
         .parent()
         .ok_or("no workspace root")?;
     figures::run(root, &opts)
+}
+
+/// `cargo xtask tradeoff`.
+fn tradeoff_command(args: &[String]) -> Result<(), String> {
+    let mut opts = tradeoff::Options {
+        quick: false,
+        out: None,
+        threads: 2,
+    };
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--quick" => opts.quick = true,
+            "--out" => {
+                let v = it.next().ok_or("`--out` needs a folder")?;
+                opts.out = Some(v.into());
+            }
+            "--threads" => {
+                let v = it.next().ok_or("`--threads` needs a number")?;
+                opts.threads = match v.parse::<usize>() {
+                    Ok(n) if n >= 1 => n,
+                    _ => return Err(format!("invalid `--threads` = {v:?}: must be >= 1")),
+                };
+            }
+            other => return Err(format!("unknown option {other:?} for tradeoff")),
+        }
+    }
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .ok_or("no workspace root")?;
+    tradeoff::run(root, &opts)
 }
 
 fn beds_command(args: &[String]) -> Result<(), String> {

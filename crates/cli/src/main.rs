@@ -58,6 +58,11 @@ enum Command {
         /// times since launch, comma separated, into the output folder.
         #[arg(long, value_delimiter = ',')]
         snapshots: Vec<f64>,
+        /// Accuracy preset (sets the time step; measured in
+        /// figures/TRADEOFF.md): fast (F_max within 5 %), balanced (1 %, the
+        /// default step), precise (0.1 %).
+        #[arg(long)]
+        accuracy: Option<intruder::accuracy::Accuracy>,
     },
     /// Run a sweep described by a TOML file (resumable).
     Sweep {
@@ -136,7 +141,11 @@ fn read_scene(path: Option<&Path>) -> Result<ImpactSpec, String> {
         return Ok(default_scene());
     };
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let (text, accuracy) = scene_file::take_accuracy(&text, path)?;
     let mut spec: ImpactSpec = scene_file::parse(&text, path)?;
+    if let Some(a) = accuracy {
+        a.apply(&mut spec);
+    }
     spec.validate()
         .map_err(|e| scene_file::scene_error(&text, path, "", &e))?;
     // A bed file is named relative to the scene file.
@@ -333,8 +342,12 @@ fn run(cli: Cli) -> Result<(), String> {
             speed_ratio,
             out,
             snapshots,
+            accuracy,
         } => {
             let mut spec = read_scene(scene.as_deref())?;
+            if let Some(a) = accuracy {
+                a.apply(&mut spec);
+            }
             if let Some(r) = speed_ratio {
                 if !(r.is_finite() && r > 0.0) {
                     return Err(format!(

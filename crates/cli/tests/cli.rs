@@ -204,6 +204,17 @@ fn bad_input_gives_one_clear_line_and_a_failure_code() {
     assert!(t.contains("--speed-ratio") && t.contains("> 0"), "{t}");
     assert_eq!(t.trim().lines().count(), 1, "{t}");
 
+    let out = bin()
+        .args(["impact", "--accuracy", "exact"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let t = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(
+        t.contains("--accuracy") && t.contains("fast, balanced or precise"),
+        "{t}"
+    );
+
     let dir = tmp("bad");
     let path = dir.join("bad.toml");
     let good = String::from_utf8(

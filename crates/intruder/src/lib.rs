@@ -9,6 +9,7 @@
 //! layer a tool calls: a scene from data to a stored result in the paper's
 //! dimensionless groups.
 
+pub mod accuracy;
 pub mod early;
 pub mod envelope;
 pub mod error;

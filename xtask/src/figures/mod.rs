@@ -19,7 +19,7 @@
 mod charts;
 mod declare;
 mod photoelastic;
-mod plot;
+pub(crate) mod plot;
 mod report;
 mod runs;
 
@@ -31,6 +31,7 @@ use intruder::experiment::RunStore;
 use scaling_fit::protocol::Rules;
 
 pub use declare::bed_2d;
+pub use runs::code_version;
 
 /// Options of `cargo xtask figures`.
 #[derive(Clone, Debug)]

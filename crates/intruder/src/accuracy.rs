@@ -1,0 +1,97 @@
+//! Accuracy presets: a time step chosen from the measured speed–accuracy
+//! trade (`cargo xtask tradeoff`, `figures/TRADEOFF.md`).
+//!
+//! The step is a fraction of the grain–grain contact time *at the impact
+//! speed* ([`ImpactSpec::dt_fraction`]): a Hertzian contact time shrinks as
+//! `t_c ∝ v^{-1/5}`, so a fast impact gets a proportionally shorter step.
+//! Each preset is held to the rule stated in `xtask/src/tradeoff.rs`: the
+//! largest measured fraction whose raw-F_max error against the converged
+//! `t_c/400` run stays within its bound at v0/v_b = 1e-3, 0.1 and 1, on the
+//! 2D Fig. 3a scene and a 3D frictional Hertz scene; `cargo xtask tradeoff`
+//! writes the rule's pick beside each preset in `figures/TRADEOFF.md`. The bed, the
+//! skin and the stop rule are not touched: the skin changes no force and
+//! the bed is the user's choice (its error is measured beside the step's).
+//!
+//! | preset | bound on F_max | dt |
+//! |---|---|---|
+//! | `fast` | 5 % | t_c/20 |
+//! | `balanced` (the default) | 1 % | t_c/50 |
+//! | `precise` | 0.1 % | t_c/200 |
+//!
+//! ```
+//! use intruder::{ImpactSpec, accuracy::Accuracy};
+//! let mut spec = ImpactSpec::paper_fig3a(10_000, 0.1);
+//! "precise".parse::<Accuracy>().unwrap().apply(&mut spec);
+//! assert_eq!(spec.dt_fraction, 1.0 / 200.0);
+//! assert!("exact".parse::<Accuracy>().is_err());
+//! ```
+
+use serde::{Deserialize, Serialize};
+
+use crate::scene::ImpactSpec;
+
+/// An accuracy preset.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Accuracy {
+    /// F_max within 5 % of converged.
+    Fast,
+    /// F_max within 1 % (the default step).
+    Balanced,
+    /// F_max within 0.1 %.
+    Precise,
+}
+
+impl Accuracy {
+    /// Every preset, fastest first.
+    pub const ALL: [Accuracy; 3] = [Accuracy::Fast, Accuracy::Balanced, Accuracy::Precise];
+
+    /// Its name in a scene file and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Accuracy::Fast => "fast",
+            Accuracy::Balanced => "balanced",
+            Accuracy::Precise => "precise",
+        }
+    }
+
+    /// The relative F_max error it was chosen to stay within.
+    pub fn bound(self) -> f64 {
+        match self {
+            Accuracy::Fast => 0.05,
+            Accuracy::Balanced => 0.01,
+            Accuracy::Precise => 0.001,
+        }
+    }
+
+    /// Its time step, as a fraction of the contact time at `v0`.
+    pub fn dt_fraction(self) -> f64 {
+        match self {
+            Accuracy::Fast => 1.0 / 20.0,
+            Accuracy::Balanced => 1.0 / 50.0,
+            Accuracy::Precise => 1.0 / 200.0,
+        }
+    }
+
+    /// Sets the scene's step.
+    pub fn apply(self, spec: &mut ImpactSpec) {
+        spec.dt_fraction = self.dt_fraction();
+    }
+}
+
+impl std::str::FromStr for Accuracy {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        Accuracy::ALL
+            .into_iter()
+            .find(|a| a.name() == s)
+            .ok_or_else(|| format!("invalid `accuracy` = {s:?}: must be fast, balanced or precise"))
+    }
+}
+
+impl std::fmt::Display for Accuracy {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
