@@ -401,13 +401,18 @@ fn chart(m: &Measured) -> Chart {
         log_y: true,
         curves,
         hlines: vec![(1.0, "1 %".into()), (0.1, "0.1 %".into())],
-        legend: Corner::UpperRight,
+        legend: Corner::LowerLeft,
         ..Chart::default()
     }
 }
 
 fn pct(e: Option<f64>) -> String {
-    e.map_or("—".into(), |e| format!("{:.3}", 100.0 * e))
+    match e {
+        None => "—".into(),
+        Some(0.0) => "0 (bitwise)".into(),
+        Some(e) if 100.0 * e < 1e-3 => format!("{:.1e}", 100.0 * e),
+        Some(e) => format!("{:.3}", 100.0 * e),
+    }
 }
 
 fn report(all: &[Measured], quick: bool, version: &str) -> String {
@@ -419,15 +424,36 @@ fn report(all: &[Measured], quick: bool, version: &str) -> String {
         if quick { ", quick scale" } else { "" },
         if quick { " --quick" } else { "" }
     ));
-    t.push_str(
-        "Scenes: 2D, the Fig. 3a scene (10,000 disks, D = 7 d, μ = 0, α = 1, g = 0.1); 3D, 5,000 \
-         Hertzian spheres (μ = 0.5, g = 1), D = 5 d; each at the centre. One knob is turned at a \
-         time from the default (dt = t_c/50, skin 0.3 d, early-stage stop). The rules are in the \
-         header of `xtask/src/tradeoff.rs`, fixed before these numbers were looked at: dt errors \
-         are against t_c/400; bed-size errors against the 20,000-disk bed; skin, stop rule and \
-         friction path against the default run; the ensemble row is the standard error s/√n of \
-         the position scatter.\n\n![trade-off](tradeoff.png)\n\n",
-    );
+    let fams = families(quick);
+    let describe = |f: &Family| {
+        (f.scene)(0.1).map_or_else(
+            |e| e,
+            |s| {
+                format!(
+                    "{}: {} grains (μ = {}, α = {}, g = {}), D = {} d",
+                    f.name,
+                    s.bed.grains,
+                    s.bed.law.mu,
+                    s.bed.law.alpha,
+                    s.bed.gravity,
+                    s.intruder.diameter
+                )
+            },
+        )
+    };
+    let (_, reference) = dt_fractions(quick);
+    let largest = fams[0].bed_sizes.iter().max().copied().unwrap_or(0);
+    t.push_str(&format!(
+        "Scenes: {}; each at the centre. One knob is turned at a time from the default \
+         (dt = t_c/50, skin 0.3 d, early-stage stop). The rules are in the header of \
+         `xtask/src/tradeoff.rs`, fixed before these numbers were looked at: dt errors are \
+         against t_c/{reference}; bed-size errors against the {largest}-disk bed (a different \
+         packing, so compare them with the ensemble row: the position-to-position scatter); skin, \
+         stop rule and friction path against the default run; the ensemble row is the standard \
+         error s/√n of three positions' scatter. \"0 (bitwise)\": the same F_max to the last bit.\n\n\
+         ![trade-off](tradeoff.png)\n\n",
+        fams.iter().map(describe).collect::<Vec<_>>().join("; ")
+    ));
     for m in all {
         t.push_str(&format!("## {}, v0/v_b = {}\n\n", m.family, m.speed));
         t.push_str("| knob | setting | F_max error % | t_max error % | particle-steps | wall s |\n|---|---|---|---|---|---|\n");
