@@ -129,7 +129,7 @@ fn main() -> ExitCode {
             }
         }
         _ => Err(
-            "usage: cargo xtask figures [--quick] [--only fig3a,…] [--out DIR] [--threads N] [--code-version V] | tradeoff [--quick] [--out DIR] [--threads N] | beds [--quick] [--only …] [--compare-derived] | lammps-laws | bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write] [--laws [--repeats R]]".into(),
+            "usage: cargo xtask figures [--quick] [--only fig3a,…] [--out DIR] [--threads N] [--code-version V] | tradeoff [--quick] [--out DIR] [--threads N] [--code-version V] | beds [--quick] [--only …] [--compare-derived] | lammps-laws | bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write] [--laws [--repeats R]]".into(),
         ),
     };
     match result {
@@ -361,6 +361,7 @@ fn tradeoff_command(args: &[String]) -> Result<(), String> {
     let mut opts = tradeoff::Options {
         quick: false,
         out: None,
+        code_version: None,
         threads: 2,
     };
     let mut it = args.iter();
@@ -377,6 +378,10 @@ fn tradeoff_command(args: &[String]) -> Result<(), String> {
                     Ok(n) if n >= 1 => n,
                     _ => return Err(format!("invalid `--threads` = {v:?}: must be >= 1")),
                 };
+            }
+            "--code-version" => {
+                let v = it.next().ok_or("`--code-version` needs a version")?;
+                opts.code_version = Some(v.clone());
             }
             other => return Err(format!("unknown option {other:?} for tradeoff")),
         }

@@ -8,8 +8,11 @@
 //! F_max and t_max, and the cost (particle-steps and wall seconds).
 //!
 //! The rules, fixed before the numbers were looked at:
-//! - **dt.** Against the run at t_c/400 (the converged reference; its own
-//!   error is bounded by its difference from t_c/200, given in the table).
+//! - **dt.** Against the run at t_c/800 (the converged reference; its own
+//!   error is bounded by its difference from t_c/400, given in the table).
+//!   The first measurement used t_c/400 and found it 0.27 % from t_c/200
+//!   in 3D at v_b: not converged enough to certify 0.1 %, so the reference
+//!   was halved (and t_c/400 became a setting).
 //! - **Bed size (2D).** Against the 20,000-disk bed, same scene; the
 //!   position-to-position scatter on the default bed is given beside it, as
 //!   a different packing is a different sample.
@@ -20,7 +23,13 @@
 //!   the sample deviation of three positions, against n times the cost.
 //! - **Presets.** For each bound (fast: 5 %, balanced: 1 %, precise:
 //!   0.1 % on F_max), the largest measured dt fraction whose F_max error is
-//!   within it at every speed in both dimensions.
+//!   within it at every speed in both dimensions, leaving out speeds on the
+//!   plateau (F_max < 3 M g, the fit protocol's rule). This exclusion was
+//!   added after the first measurement: on the 2D plateau the raw F_max is
+//!   the largest spike of contact chatter, and its error against the
+//!   reference was 3–44 % at every step, not decreasing with dt (the
+//!   position-to-position scatter there is 8 %), so no step meets any bound
+//!   and the rule as first stated picked no preset.
 //!
 //! Runs are kept in the figure run store, so a second call redoes only
 //! what is missing.
@@ -32,6 +41,8 @@ use dem_core::{Dim2, Parallelism};
 use intruder::ImpactSpec;
 use intruder::experiment::{RunStore, RunSummary, run_scene};
 
+use intruder::accuracy::Accuracy;
+
 use crate::figures::plot::{self, Chart, Corner, Curve};
 
 /// Options of `cargo xtask tradeoff`.
@@ -41,6 +52,9 @@ pub struct Options {
     pub quick: bool,
     /// Output folder (default `figures/`, or `target/tradeoff-quick/`).
     pub out: Option<PathBuf>,
+    /// Use the runs stored under this engine version (to rewrite the report
+    /// after a change that leaves the physics alone; the report names it).
+    pub code_version: Option<String>,
     /// Threads per run.
     pub threads: usize,
 }
@@ -110,7 +124,7 @@ fn dt_fractions(quick: bool) -> (Vec<u32>, u32) {
     if quick {
         (vec![10, 50], 100)
     } else {
-        (vec![10, 20, 50, 100, 200], 400)
+        (vec![10, 20, 50, 100, 200, 400], 800)
     }
 }
 
@@ -191,6 +205,13 @@ struct Measured {
     points: Vec<Point>,
     /// F_max errors of each dt fraction (for the presets).
     dt_errors: Vec<(u32, f64)>,
+    /// The default run is on the plateau (F_max < 3 M g).
+    plateau: bool,
+}
+
+/// The fit protocol's plateau factor (`scaling_fit::protocol::Rules`).
+fn on_plateau(s: &RunSummary) -> bool {
+    s.f_max_raw < scaling_fit::protocol::Rules::default().plateau_factor * s.weight
 }
 
 fn measure(fam: &Family, v: f64, quick: bool, runner: &mut Runner<'_>) -> Result<Measured, String> {
@@ -308,6 +329,7 @@ fn measure(fam: &Family, v: f64, quick: bool, runner: &mut Runner<'_>) -> Result
         speed: v,
         points,
         dt_errors,
+        plateau: on_plateau(&default),
     })
 }
 
@@ -321,7 +343,7 @@ fn preset(all: &[Measured], bound: f64) -> Option<u32> {
     ks.sort_unstable();
     ks.dedup();
     ks.into_iter().find(|k| {
-        all.iter().all(|m| {
+        all.iter().filter(|m| !m.plateau).all(|m| {
             m.dt_errors
                 .iter()
                 .find(|(kk, _)| kk == k)
@@ -455,7 +477,16 @@ fn report(all: &[Measured], quick: bool, version: &str) -> String {
         fams.iter().map(describe).collect::<Vec<_>>().join("; ")
     ));
     for m in all {
-        t.push_str(&format!("## {}, v0/v_b = {}\n\n", m.family, m.speed));
+        t.push_str(&format!(
+            "## {}, v0/v_b = {}{}\n\n",
+            m.family,
+            m.speed,
+            if m.plateau {
+                " (plateau: F_max < 3 M g; left out of the presets)"
+            } else {
+                ""
+            }
+        ));
         t.push_str("| knob | setting | F_max error % | t_max error % | particle-steps | wall s |\n|---|---|---|---|---|---|\n");
         for p in &m.points {
             t.push_str(&format!(
@@ -473,16 +504,39 @@ fn report(all: &[Measured], quick: bool, version: &str) -> String {
     t.push_str("## Presets from the measurement\n\n");
     t.push_str(
         "Rule: the largest measured dt fraction whose F_max error is within the bound at every \
-         speed in both dimensions.\n\n| preset | bound on F_max | dt the rule picks | `--accuracy` uses |\n|---|---|---|---|\n",
+         speed in both dimensions, the plateau speeds left out (see the header of \
+         `xtask/src/tradeoff.rs` for why, and that this exclusion came after a first look).\n\n| preset | bound on F_max | dt the rule picks | `--accuracy` uses | its worst F_max error % (power-law scenes) | speed vs precise (particle-steps) |\n|---|---|---|---|---|---|\n",
     );
-    for a in intruder::accuracy::Accuracy::ALL {
+    // The worst F_max error and the summed cost of a step over the
+    // power-law (non-plateau) scenes.
+    let of_step = |k: u32| {
+        let label = format!("t_c/{k}");
+        let mut worst: f64 = 0.0;
+        let mut cost = 0.0;
+        for m in all.iter().filter(|m| !m.plateau) {
+            if let Some(p) = m
+                .points
+                .iter()
+                .find(|p| p.knob == "dt" && p.setting == label)
+            {
+                worst = worst.max(p.f_err.unwrap_or(f64::NAN));
+                cost += p.particle_steps;
+            }
+        }
+        (worst, cost)
+    };
+    let precise_cost = of_step((1.0 / Accuracy::Precise.dt_fraction()).round() as u32).1;
+    for a in Accuracy::ALL {
         let picked = preset(all, a.bound());
+        let k = (1.0 / a.dt_fraction()).round() as u32;
+        let (worst, cost) = of_step(k);
         t.push_str(&format!(
-            "| {} | {} % | {} | t_c/{:.0} |\n",
+            "| {} | {} % | {} | t_c/{k} | {} | {:.2}× |\n",
             a.name(),
             100.0 * a.bound(),
             picked.map_or("none measured".into(), |k| format!("t_c/{k}")),
-            1.0 / a.dt_fraction()
+            pct(Some(worst)),
+            precise_cost / cost
         ));
     }
     t
@@ -508,7 +562,10 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
                 .map_or_else(|| out.join("runs"), |p| p.join("figure-runs")),
         )
     };
-    let version = crate::figures::code_version(root);
+    let version = opts
+        .code_version
+        .clone()
+        .unwrap_or_else(|| crate::figures::code_version(root));
     let mut runner = Runner {
         store: &store,
         cache: BedCache::default_location(),
