@@ -441,8 +441,8 @@ fn report(all: &[Measured], quick: bool, version: &str) -> String {
     let mut t = String::from("# The speed–accuracy trade, measured (`cargo xtask tradeoff`)\n\n");
     t.push_str(&format!(
         "Engine {version}{}. Written by `cargo xtask tradeoff{}` on the machine it ran on; the wall \
-         seconds are of each run when it was made (runs are kept and reused), the particle-steps \
-         are exact.\n\n",
+         seconds are of each run when it was made (runs are kept and reused) and depend on what \
+         else the machine ran then; the particle-steps are exact: compare costs by them.\n\n",
         if quick { ", quick scale" } else { "" },
         if quick { " --quick" } else { "" }
     ));
@@ -587,7 +587,19 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
     }
     let charts: Vec<Chart> = all.iter().map(chart).collect();
     plot::draw_grid(&charts, 3, &out.join("tradeoff"))?;
-    let text = report(&all, opts.quick, &version);
+    let mut text = report(&all, opts.quick, &version);
+    let present = crate::figures::code_version(root);
+    if present != version {
+        text = text.replacen(
+            "\n\n",
+            &format!(
+                "\n\nThe runs are those of engine {version}; the present engine is {present} \
+                 (`--code-version` redraws from stored runs after a change that leaves the physics \
+                 alone).\n\n"
+            ),
+            1,
+        );
+    }
     bed_prep::file::write_atomic(&out.join("TRADEOFF.md"), text.as_bytes())
         .map_err(|e| e.to_string())?;
     eprintln!(

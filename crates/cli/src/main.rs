@@ -59,8 +59,8 @@ enum Command {
         #[arg(long, value_delimiter = ',')]
         snapshots: Vec<f64>,
         /// Accuracy preset (sets the time step; measured in
-        /// figures/TRADEOFF.md): fast (F_max within 5 %), balanced (1 %, the
-        /// default step), precise (0.1 %).
+        /// figures/TRADEOFF.md): fast (t_c/20, F_max within 5 %), balanced
+        /// (t_c/100, 1 %), precise (t_c/400, 0.14 %); the default step is t_c/50.
         #[arg(long)]
         accuracy: Option<intruder::accuracy::Accuracy>,
     },

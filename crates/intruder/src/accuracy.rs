@@ -6,23 +6,32 @@
 //! `t_c ∝ v^{-1/5}`, so a fast impact gets a proportionally shorter step.
 //! Each preset is held to the rule stated in `xtask/src/tradeoff.rs`: the
 //! largest measured fraction whose raw-F_max error against the converged
-//! `t_c/400` run stays within its bound at v0/v_b = 1e-3, 0.1 and 1, on the
-//! 2D Fig. 3a scene and a 3D frictional Hertz scene; `cargo xtask tradeoff`
-//! writes the rule's pick beside each preset in `figures/TRADEOFF.md`. The bed, the
-//! skin and the stop rule are not touched: the skin changes no force and
-//! the bed is the user's choice (its error is measured beside the step's).
+//! `t_c/800` run stays within its bound at v0/v_b = 0.1 and 1 (the plateau
+//! speeds left out: there the raw peak is a spike of contact chatter that
+//! does not converge with dt), on the 2D Fig. 3a scene (10,000 disks) and a
+//! 3D frictional Hertz scene (5,000 spheres). `cargo xtask tradeoff` writes
+//! the rule's pick beside each preset in `figures/TRADEOFF.md`. The bed,
+//! the skin and the stop rule are not touched: the skin changes no force
+//! (measured: bitwise or to 1e-7 %) and the bed is the user's choice (its
+//! error is measured beside the step's).
 //!
-//! | preset | bound on F_max | dt |
-//! |---|---|---|
-//! | `fast` | 5 % | t_c/20 |
-//! | `balanced` (the default) | 1 % | t_c/50 |
-//! | `precise` | 0.1 % | t_c/200 |
+//! Measured (2-core machine, 2026-12-16; errors are the worst over those
+//! four scenes, cost relative to `precise`):
+//!
+//! | preset | bound on F_max | dt | worst F_max error | speed vs precise |
+//! |---|---|---|---|---|
+//! | `fast` | 5 % | t_c/20 | 4.8 % (3D at v_b; ≤ 0.31 % in the other three) | 20× |
+//! | `balanced` | 1 % | t_c/100 | 0.50 % | 4× |
+//! | `precise` | 0.1 % (not met) | t_c/400, the finest measured | 0.14 % | 1× |
+//!
+//! The scene default, t_c/50, lies between `fast` and `balanced`: 2.5 %
+//! in 3D at v_b, ≤ 0.28 % elsewhere.
 //!
 //! ```
 //! use intruder::{ImpactSpec, accuracy::Accuracy};
 //! let mut spec = ImpactSpec::paper_fig3a(10_000, 0.1);
 //! "precise".parse::<Accuracy>().unwrap().apply(&mut spec);
-//! assert_eq!(spec.dt_fraction, 1.0 / 200.0);
+//! assert_eq!(spec.dt_fraction, 1.0 / 400.0);
 //! assert!("exact".parse::<Accuracy>().is_err());
 //! ```
 
@@ -36,9 +45,9 @@ use crate::scene::ImpactSpec;
 pub enum Accuracy {
     /// F_max within 5 % of converged.
     Fast,
-    /// F_max within 1 % (the default step).
+    /// F_max within 1 %.
     Balanced,
-    /// F_max within 0.1 %.
+    /// The finest measured step (0.1 % was the aim; 0.14 % was measured).
     Precise,
 }
 
@@ -68,8 +77,8 @@ impl Accuracy {
     pub fn dt_fraction(self) -> f64 {
         match self {
             Accuracy::Fast => 1.0 / 20.0,
-            Accuracy::Balanced => 1.0 / 50.0,
-            Accuracy::Precise => 1.0 / 200.0,
+            Accuracy::Balanced => 1.0 / 100.0,
+            Accuracy::Precise => 1.0 / 400.0,
         }
     }
 
