@@ -364,6 +364,10 @@ fn chart(m: &Measured) -> Chart {
         .map_or(1.0, |p| p.particle_steps);
     let mut knobs: Vec<&str> = m.points.iter().map(|p| p.knob).collect();
     knobs.dedup();
+    // Skin, stop rule and friction path change F_max by ≤ 1e-6 % (the
+    // tables): drawn at the floor they would hide under the legend, so they
+    // are left to the tables.
+    knobs.retain(|k| matches!(*k, "dt" | "bed size" | "ensemble"));
     for knob in knobs {
         let pts: Vec<(f64, f64)> = m
             .points
@@ -416,9 +420,14 @@ fn chart(m: &Measured) -> Chart {
         ..Curve::default()
     });
     Chart {
-        title: format!("{}, v0/v_b = {}", m.family, m.speed),
+        title: format!(
+            "{}, v0/v_b = {}{}",
+            m.family,
+            m.speed,
+            if m.plateau { " (plateau)" } else { "" }
+        ),
         x_label: "cost (particle-steps / default run's)".into(),
-        y_label: format!("error in F_max (%; floor {:.0e} %)", 100.0 * FLOOR),
+        y_label: "error in F_max (%)".into(),
         log_x: true,
         log_y: true,
         curves,
@@ -473,7 +482,9 @@ fn report(all: &[Measured], quick: bool, version: &str) -> String {
          packing, so compare them with the ensemble row: the position-to-position scatter); skin, \
          stop rule and friction path against the default run; the ensemble row is the standard \
          error s/√n of three positions' scatter. \"0 (bitwise)\": the same F_max to the last bit.\n\n\
-         ![trade-off](tradeoff.png)\n\n",
+         ![trade-off](tradeoff.png)\n\n\
+         The charts draw the dt, bed-size and ensemble settings (skin, stop rule and friction \
+         path change F_max by at most 1e-6 %: see the tables).\n\n",
         fams.iter().map(describe).collect::<Vec<_>>().join("; ")
     ));
     for m in all {
