@@ -146,7 +146,14 @@ fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
 /// A tick label: on a log axis only 1, 2 and 5 times a power of ten
 /// (`0.002` … `5000` written out, `1e-5` beyond), others left blank; on a
 /// linear axis up to four decimals.
-fn tick(v: f64, log: bool) -> String {
+fn tick(v: f64, log: bool, decades: f64) -> String {
+    if log && decades < 1.0 {
+        // Less than a decade shows few or no 1-2-5 values: label every tick
+        // with two significant digits.
+        let k = v.abs().log10().floor() as i32;
+        let digits = (1 - k).max(0) as usize;
+        return format!("{v:.digits$}");
+    }
     if log {
         // Label 1, 2 and 5 times each decade; leave the others blank.
         let e = v.log10().floor();
@@ -277,8 +284,10 @@ where
         .map_err(|e| err(&e))?;
     let log_x = c.log_x;
     let log_y = c.log_y;
-    let fx = move |v: &f64| tick(*v, log_x);
-    let fy = move |v: &f64| tick(*v, log_y);
+    let span = |(a, b): (f64, f64)| (b / a).abs().log10();
+    let (dx, dy) = (span((x0, x1)), span(y_range));
+    let fx = move |v: &f64| tick(*v, log_x, dx);
+    let fy = move |v: &f64| tick(*v, log_y, dy);
     chart
         .configure_mesh()
         .x_label_formatter(&fx)
