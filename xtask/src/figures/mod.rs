@@ -179,6 +179,15 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
         for fit in &s.fits {
             match (&fit.force, &fit.time) {
                 (Some(f), Some(t)) if f.exponent.is_finite() && t.exponent.is_finite() => {}
+                // At full scale a series can lie on its plateau at almost
+                // every speed (g = 1 in Fig. 3c): the report says so, and
+                // only the quick set (CI) treats a missing fit as an error.
+                _ if !opts.quick => eprintln!(
+                    "figures: {} / {}: no fit ({}); the report says so",
+                    s.study.name,
+                    fit.series,
+                    fit.error.as_deref().unwrap_or("non-finite exponent")
+                ),
                 _ => problems.push(format!(
                     "{} / {}: no finite fit ({})",
                     s.study.name,

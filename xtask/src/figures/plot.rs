@@ -146,14 +146,7 @@ fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
 /// A tick label: on a log axis only 1, 2 and 5 times a power of ten
 /// (`0.002` … `5000` written out, `1e-5` beyond), others left blank; on a
 /// linear axis up to four decimals.
-fn tick(v: f64, log: bool, decades: f64) -> String {
-    if log && decades < 1.0 {
-        // Less than a decade shows few or no 1-2-5 values: label every tick
-        // with two significant digits.
-        let k = v.abs().log10().floor() as i32;
-        let digits = (1 - k).max(0) as usize;
-        return format!("{v:.digits$}");
-    }
+fn tick(v: f64, log: bool) -> String {
     if log {
         // Label 1, 2 and 5 times each decade; leave the others blank.
         let e = v.log10().floor();
@@ -242,6 +235,17 @@ pub fn on<DB: DrawingBackend>(
             .chain(c.hlines.iter().map(|h| h.0))
             .chain(c.curves.iter().filter_map(|k| k.plateau))
     };
+    // A log axis over less than a decade gets no tick marks from plotters
+    // (Fig. 3d had a bare y axis): such an axis is drawn linear.
+    let narrow = |(a, b): (f64, f64)| b / a < 10.0;
+    if (c.log_x && narrow(range(xs(), true)))
+        || (c.log_y && c.y_range.is_none() && narrow(range(ys(), true)))
+    {
+        let mut linear = c.clone();
+        linear.log_x = c.log_x && !narrow(range(xs(), true));
+        linear.log_y = c.log_y && !(c.y_range.is_none() && narrow(range(ys(), true)));
+        return on(root, &linear);
+    }
     let (x0, x1) = range(xs(), c.log_x);
     let (y0, y1) = c.y_range.unwrap_or_else(|| range(ys(), c.log_y));
     match (c.log_x, c.log_y) {
@@ -284,10 +288,8 @@ where
         .map_err(|e| err(&e))?;
     let log_x = c.log_x;
     let log_y = c.log_y;
-    let span = |(a, b): (f64, f64)| (b / a).abs().log10();
-    let (dx, dy) = (span((x0, x1)), span(y_range));
-    let fx = move |v: &f64| tick(*v, log_x, dx);
-    let fy = move |v: &f64| tick(*v, log_y, dy);
+    let fx = move |v: &f64| tick(*v, log_x);
+    let fy = move |v: &f64| tick(*v, log_y);
     chart
         .configure_mesh()
         .x_label_formatter(&fx)
