@@ -165,6 +165,35 @@ pub fn write(
             );
         }
     }
+    // The plateau: F_max / (M g) at each fitted series' slowest speed
+    // (the paper: F_max ≈ M g there).
+    let mut plateau = Vec::new();
+    for sec in sections.iter().filter(|sec| sec.study.fitted) {
+        for (series, done) in sec.study.series.iter().zip(&sec.results) {
+            let runs: Vec<_> = done
+                .iter()
+                .filter(|d| d.failure.is_none())
+                .filter_map(|d| d.summary.as_ref())
+                .collect();
+            let Some(slowest) = runs.iter().map(|r| r.speed_ratio).reduce(f64::min) else {
+                continue;
+            };
+            let at: Vec<f64> = runs
+                .iter()
+                .filter(|r| r.speed_ratio <= slowest * (1.0 + 1e-9))
+                .map(|r| r.f_max_raw / r.weight)
+                .collect();
+            let mean = at.iter().sum::<f64>() / at.len() as f64;
+            plateau.push(format!("{} / {} {mean:.2}", sec.study.name, series.label));
+        }
+    }
+    if !plateau.is_empty() {
+        let _ = writeln!(
+            s,
+            "- F_max/(M g) at each series' slowest speed (the paper's plateau is F_max ≈ M g): {}.",
+            plateau.join("; ")
+        );
+    }
     let failures: Vec<String> = sections
         .iter()
         .flat_map(|sec| {
