@@ -335,13 +335,7 @@ fn figures_command(args: &[String]) -> Result<(), String> {
                 let v = it.next().ok_or("`--out` needs a folder")?;
                 opts.out = Some(v.into());
             }
-            "--threads" => {
-                let v = it.next().ok_or("`--threads` needs a number")?;
-                opts.threads = match v.parse::<usize>() {
-                    Ok(n) if n >= 1 => n,
-                    _ => return Err(format!("invalid `--threads` = {v:?}: must be >= 1")),
-                };
-            }
+            "--threads" => opts.threads = threads_arg(it.next())?,
             "--code-version" => {
                 let v = it.next().ok_or("`--code-version` needs a version")?;
                 opts.code_version = Some(v.clone());
@@ -354,6 +348,15 @@ fn figures_command(args: &[String]) -> Result<(), String> {
         .parent()
         .ok_or("no workspace root")?;
     figures::run(root, &opts)
+}
+
+/// The value of `--threads` (≥ 1).
+fn threads_arg(v: Option<&String>) -> Result<usize, String> {
+    let v = v.ok_or("`--threads` needs a number")?;
+    match v.parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err(format!("invalid `--threads` = {v:?}: must be >= 1")),
+    }
 }
 
 /// `cargo xtask tradeoff`.
@@ -372,13 +375,7 @@ fn tradeoff_command(args: &[String]) -> Result<(), String> {
                 let v = it.next().ok_or("`--out` needs a folder")?;
                 opts.out = Some(v.into());
             }
-            "--threads" => {
-                let v = it.next().ok_or("`--threads` needs a number")?;
-                opts.threads = match v.parse::<usize>() {
-                    Ok(n) if n >= 1 => n,
-                    _ => return Err(format!("invalid `--threads` = {v:?}: must be >= 1")),
-                };
-            }
+            "--threads" => opts.threads = threads_arg(it.next())?,
             "--code-version" => {
                 let v = it.next().ok_or("`--code-version` needs a version")?;
                 opts.code_version = Some(v.clone());

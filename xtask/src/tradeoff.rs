@@ -563,16 +563,7 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
         }
     });
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let store = if opts.quick {
-        RunStore::new(out.join("runs"))
-    } else {
-        let beds = BedCache::default_location();
-        RunStore::new(
-            beds.dir()
-                .parent()
-                .map_or_else(|| out.join("runs"), |p| p.join("figure-runs")),
-        )
-    };
+    let store = crate::figures::run_store(&out, opts.quick);
     let version = opts
         .code_version
         .clone()

@@ -51,6 +51,16 @@ pub struct Options {
     pub code_version: Option<String>,
 }
 
+/// Where finished runs are kept: `<out>/runs` at quick scale, else
+/// `figure-runs/` beside the bed cache (shared by `figures` and `tradeoff`).
+pub fn run_store(out: &Path, quick: bool) -> RunStore {
+    let beds = bed_prep::BedCache::default_location();
+    match beds.dir().parent() {
+        Some(p) if !quick => RunStore::new(p.join("figure-runs")),
+        _ => RunStore::new(out.join("runs")),
+    }
+}
+
 /// Runs the figure set and writes the figures and the report.
 pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
     let scale = declare::Scale { quick: opts.quick };
@@ -62,16 +72,7 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
         }
     });
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let store = if opts.quick {
-        RunStore::new(out.join("runs"))
-    } else {
-        let beds = bed_prep::BedCache::default_location();
-        let base = beds
-            .dir()
-            .parent()
-            .map_or_else(|| out.join("runs"), |p| p.join("figure-runs"));
-        RunStore::new(base)
-    };
+    let store = run_store(&out, opts.quick);
     let present = runs::code_version(root);
     let version = opts.code_version.clone().unwrap_or_else(|| present.clone());
     if version != present {
