@@ -6,7 +6,7 @@
 //! `cargo xtask lammps-laws` runs each row of the LAMMPS table of
 //! `contact_laws::lammps` in LAMMPS itself (needs `lmp`; see [`lammps_laws`]).
 //!
-//! `cargo xtask beds [--quick] [--only NAME,…] [--compare-derived] [--no-write]`
+//! `cargo xtask beds [--quick] [--only NAME,…] [--compare-derived [--only frictionless-2d,frictionless-3d,tiled,history]] [--no-write]`
 //! makes every figure's bed with its cost and metrics (see [`beds`]).
 //!
 //! `cargo xtask bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write]`
@@ -419,14 +419,14 @@ fn beds_command(args: &[String]) -> Result<(), String> {
         ),
     );
     if args.iter().any(|a| a == "--compare-derived") {
-        report.push_str(&beds::compare_derived(quick)?);
+        report.push_str(&beds::compare_derived(quick, only.as_deref())?);
         println!("{report}");
         if write {
-            write_section(
-                Path::new("BENCHMARKS.md"),
-                "beds: derived against direct",
-                &report,
-            )?;
+            let key = match &only {
+                Some(o) => format!("beds: derived against direct: {}", o.join(",")),
+                None => "beds: derived against direct".to_string(),
+            };
+            write_section(Path::new("BENCHMARKS.md"), &key, &report)?;
         }
         return Ok(());
     }

@@ -119,7 +119,24 @@ impl BedCache {
             }
             Err(e) => return Err(e),
         };
-        let bed = settle::<S>(spec, parallelism, progress)?;
+        let bed = match crate::tile::parent_spec(spec) {
+            // A tiled bed's parent is a bed of its own, cached too.
+            Some(parent) => {
+                // (A parent file that cannot be used is made again and
+                // overwritten.)
+                let mut progress = progress;
+                let made = match self.get::<S>(&parent) {
+                    Ok(Some(b)) => b,
+                    _ => {
+                        let b = settle::<S>(&parent, parallelism, &mut progress)?;
+                        b.save(&self.path(&parent))?;
+                        b
+                    }
+                };
+                crate::tile::tile_bed::<S>(&made, spec, parallelism, &mut progress)?
+            }
+            None => settle::<S>(spec, parallelism, progress)?,
+        };
         bed.save(&self.path(spec))?;
         Ok((bed, origin))
     }

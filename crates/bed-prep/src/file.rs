@@ -8,17 +8,18 @@
 //! | 8–11 | format version (`u32`, currently [`FORMAT_VERSION`]) |
 //! | 12–19 | payload length in bytes (`u64`) |
 //! | 20–23 | CRC-32 (IEEE) of the payload (`u32`) |
-//! | 24– | payload: postcard encoding of the code version, the spec (as JSON text), the metrics and the particle arrays in id order |
+//! | 24– | payload: postcard encoding of the code version, the spec (as JSON text), the metrics, the particle arrays in id order and the contact history |
 //!
 //! The sidecar (`<name>.json`) holds the same spec and metrics, the code
-//! version and the cache key, for people and scripts. Tangential contact
-//! history is not stored: a frictional bed starts a new run with relaxed
-//! springs (its forces then differ from the settled ones by at most μ f_n per
-//! contact until the springs reload; settle briefly if that matters).
+//! version and the cache key, for people and scripts. The contact history
+//! (tangential and rolling springs, [`dem_core::SavedHistory`], by id) is
+//! stored since format 3: a frictional packing restarted without its
+//! springs is not in force balance and slides until they reload (format 2
+//! beds, which had none, are remade).
 
 use std::path::{Path, PathBuf};
 
-use dem_core::{Particles, Space};
+use dem_core::{Particles, SavedHistory, Space};
 use serde::{Deserialize, Serialize};
 
 use crate::Bed;
@@ -29,7 +30,7 @@ use crate::spec::BedSpec;
 /// First eight bytes of every bed file.
 pub const MAGIC: [u8; 8] = *b"GRANBED\0";
 /// Version of the binary layout and payload written by this build.
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
 const HEADER: usize = 24;
 
 /// The version of this code, recorded in every file.
@@ -47,6 +48,13 @@ struct Payload {
     position: Vec<f64>,
     velocity: Vec<f64>,
     spin: Vec<f64>,
+    /// Numbers per saved contact history.
+    history_len: u32,
+    /// (owner id, partner id) per saved pair, flattened.
+    history_pairs: Vec<u32>,
+    /// (id, wall index) per saved wall contact, flattened.
+    history_walls: Vec<u32>,
+    history_values: Vec<f64>,
 }
 
 /// The JSON sidecar.
@@ -128,6 +136,10 @@ impl<S: Space> Bed<S> {
             position: pick_vec(p.positions()),
             velocity: pick_vec(p.velocities()),
             spin,
+            history_len: self.history.len as u32,
+            history_pairs: self.history.pairs.iter().flatten().copied().collect(),
+            history_walls: self.history.walls.iter().flatten().copied().collect(),
+            history_values: self.history.values.clone(),
         };
         let body = postcard::to_stdvec(&payload)
             .map_err(|e| file_error(Path::new("<memory>"), format!("cannot encode bed: {e}")))?;
@@ -212,11 +224,31 @@ impl<S: Space> Bed<S> {
         spec.validate()
             .map_err(|e| file_error(path, format!("stored spec: {e}")))?;
         let domain = crate::generate::container::<S>(&spec)?;
+        let pairs2 = |v: &[u32]| -> Vec<[u32; 2]> { v.chunks(2).map(|c| [c[0], c[1]]).collect() };
+        let history = SavedHistory {
+            len: payload.history_len as usize,
+            pairs: pairs2(&payload.history_pairs),
+            walls: pairs2(&payload.history_walls),
+            values: payload.history_values,
+        };
+        let ids_ok = |v: &[[u32; 2]], second_is_id: bool| {
+            v.iter()
+                .all(|r| (r[0] as usize) < n && (!second_is_id || (r[1] as usize) < n))
+        };
+        if !payload.history_pairs.len().is_multiple_of(2)
+            || !payload.history_walls.len().is_multiple_of(2)
+            || history.values.len() != (history.pairs.len() + history.walls.len()) * history.len
+            || !ids_ok(&history.pairs, true)
+            || !ids_ok(&history.walls, false)
+        {
+            return Err(file_error(path, "inconsistent contact history"));
+        }
         Ok(Bed {
             spec,
             particles,
             domain,
             metrics: payload.metrics,
+            history,
         })
     }
 

@@ -26,8 +26,9 @@ pub mod lammps;
 pub mod metrics;
 pub mod settle;
 pub mod spec;
+pub mod tile;
 
-use dem_core::{Domain, Particles, Space};
+use dem_core::{Domain, Particles, SavedHistory, Space};
 
 pub use cache::{BedCache, Origin, cache_key, fnv1a64};
 pub use error::BedError;
@@ -48,4 +49,9 @@ pub struct Bed<S: Space> {
     pub domain: Domain<S>,
     /// Quality numbers.
     pub metrics: BedMetrics,
+    /// The contact history of the settled grains (tangential and rolling
+    /// springs, by grain id; empty for frictionless laws and for beds read
+    /// from LAMMPS data files, which carry none). Start a run on the bed
+    /// with [`dem_core::Simulation::with_history`].
+    pub history: SavedHistory,
 }

@@ -3,7 +3,7 @@
 use std::ops::ControlFlow;
 
 use contact_laws::{ContactLaw, LawSpec, LawVisitor};
-use dem_core::{Config, Domain, Parallelism, Particles, Simulation, Space};
+use dem_core::{Config, Domain, Parallelism, Particles, SavedHistory, Simulation, Space};
 
 use crate::Bed;
 use crate::error::BedError;
@@ -100,6 +100,10 @@ fn settle_with<S: Space>(
             "absent for a generated bed (read file beds with `bed_prep::from_file`)",
         ));
     }
+    if let Some(parent) = crate::tile::parent_spec(spec) {
+        let made = settle_with::<S>(&parent, parallelism, progress)?;
+        return crate::tile::tile_bed::<S>(&made, spec, parallelism, progress);
+    }
     if spec.protocol.prepare == crate::spec::Preparation::Frictionless && spec.law.needs_spin() {
         // Settle without friction, then verify under the bed's own law.
         let smooth = BedSpec {
@@ -156,6 +160,14 @@ pub(crate) enum Start<S: Space> {
         domain: Domain<S>,
         max_overlap: f64,
         relax: bool,
+    },
+    /// Copies of a settled periodic bed ([`crate::tile`]): verified at once
+    /// (the static criterion at `verify_checks` consecutive checks within
+    /// 20), else relaxed from the damp phase on.
+    Tiled {
+        particles: Particles<S>,
+        domain: Domain<S>,
+        history: SavedHistory,
     },
 }
 
@@ -244,15 +256,23 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
     parallelism: Parallelism,
     mut progress: F,
 ) -> Result<Bed<S>, BedError> {
-    let (particles, domain, given) = match start {
-        Start::Generated { particles, domain } => (particles, domain, None),
+    let (particles, domain, given, history) = match start {
+        Start::Generated { particles, domain } => (particles, domain, None, None),
         Start::Given {
             particles,
             domain,
             max_overlap,
             relax,
-        } => (particles, domain, Some((max_overlap, relax))),
+        } => (particles, domain, Some((max_overlap, relax)), None),
+        // Tiled grains sit where a settled bed put them: as a given bed
+        // whose overlaps are its parent's, with its springs.
+        Start::Tiled {
+            particles,
+            domain,
+            history,
+        } => (particles, domain, Some((1.0, true)), Some(history)),
     };
+    let tiled = history.is_some();
     let n = particles.len() as f64;
     let d_mean = particles.radii().iter().sum::<f64>() * 2.0 / n;
     let m_mean = particles.masses().iter().sum::<f64>() / n;
@@ -303,7 +323,10 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
         // stop it first.
         cfg.max_overlap_ratio = cfg.max_overlap_ratio.max(2.0 * max_overlap);
     }
-    let mut sim = Simulation::new(particles, law, domain, cfg)?;
+    let mut sim = match &history {
+        Some(h) => Simulation::with_history(particles, law, domain, cfg, h)?,
+        None => Simulation::new(particles, law, domain, cfg)?,
+    };
     let mut run = Runner {
         progress: &mut progress,
         m_mean,
@@ -354,16 +377,45 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
             run.advance(&mut sim, Phase::Fall, fall_steps, g_prep, |_| false)?;
         }
         // 0. A given bed: its overlaps, then static as it is, or relaxed.
-        Some((max_overlap, relax)) => {
-            check_overlaps(&sim, max_overlap)?;
-            if holds(&sim, spec.gravity, 1.0) {
-                let metrics = BedMetrics::measure(&sim, spec, 0, dt);
+        Some(_) if tiled => {
+            // The verify phase, at once; a bed that does not pass within
+            // 20 checks is relaxed below.
+            let g = spec.gravity;
+            let mut streak = 0u32;
+            let mut checks = 0u32;
+            let passed = run.advance(&mut sim, Phase::Verify, u64::MAX, g, |s| {
+                if !s.step_count().is_multiple_of(50) {
+                    return false;
+                }
+                checks += 1;
+                streak = if holds(s, g, 1.0) { streak + 1 } else { 0 };
+                streak >= p.verify_checks || checks >= 20
+            })? && streak >= p.verify_checks;
+            if passed {
+                let metrics = BedMetrics::measure(&sim, spec, run.steps, dt);
                 let domain = sim.domain().clone();
+                let history = sim.saved_history();
                 return Ok(Bed {
                     spec: spec.clone(),
                     particles: sim.into_particles(),
                     domain,
                     metrics,
+                    history,
+                });
+            }
+        }
+        Some((max_overlap, relax)) => {
+            check_overlaps(&sim, max_overlap)?;
+            if holds(&sim, spec.gravity, 1.0) {
+                let metrics = BedMetrics::measure(&sim, spec, 0, dt);
+                let domain = sim.domain().clone();
+                let history = sim.saved_history();
+                return Ok(Bed {
+                    spec: spec.clone(),
+                    particles: sim.into_particles(),
+                    domain,
+                    metrics,
+                    history,
                 });
             }
             if !relax {
@@ -428,11 +480,13 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
     }
     let metrics = BedMetrics::measure(&sim, spec, steps, dt);
     let domain = sim.domain().clone();
+    let history = sim.saved_history();
     Ok(Bed {
         spec: spec.clone(),
         particles: sim.into_particles(),
         domain,
         metrics,
+        history,
     })
 }
 

@@ -5,7 +5,7 @@
 use contact_laws::LawSpec;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{BedError, invalid};
+use crate::error::{BedError, invalid, invalid_owned};
 
 /// Grain diameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -151,6 +151,21 @@ pub struct Protocol {
     pub verify_checks: u32,
     /// How the packing is made (see the type's docs).
     pub prepare: Preparation,
+    /// Lateral tiling (≥ 1; default 1, no tiling): a bed of `grains` in
+    /// `width × depth` made as `tile` (2D) or `tile × tile` (3D) copies of
+    /// a settled periodic bed of `grains / tile^(D−1)` grains in
+    /// `width/tile × depth/tile` with the same seed and protocol, then
+    /// verified under the law. See [`crate::tile`]. Needs periodic sides.
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub tile: u32,
+}
+
+fn one() -> u32 {
+    1
+}
+
+fn is_one(v: &u32) -> bool {
+    *v == 1
 }
 
 /// How a frictional bed's packing is made (see [`Protocol`]).
@@ -179,6 +194,7 @@ impl Default for Protocol {
             max_steps: 10_000_000,
             verify_checks: 3,
             prepare: Preparation::Direct,
+            tile: 1,
         }
     }
 }
@@ -505,6 +521,36 @@ impl BedSpec {
         }
         if p.max_steps == 0 {
             return Err(invalid("protocol.max_steps", 0, ">= 1"));
+        }
+        if p.tile == 0 || p.tile > 64 {
+            return Err(invalid("protocol.tile", p.tile, "in 1..=64"));
+        }
+        if p.tile > 1 {
+            if self.file.is_some() {
+                return Err(invalid(
+                    "protocol.tile",
+                    p.tile,
+                    "1 with `file` (a file bed is taken as it is)",
+                ));
+            }
+            if self.sides != Sides::Periodic {
+                return Err(invalid(
+                    "protocol.tile",
+                    p.tile,
+                    "1 unless sides = \"periodic\" (a copy is seamless only across periodic sides)",
+                ));
+            }
+            let copies = (p.tile as usize).pow(self.dimension as u32 - 1);
+            if !self.grains.is_multiple_of(copies) {
+                return Err(invalid_owned(
+                    "protocol.tile",
+                    p.tile.to_string(),
+                    format!(
+                        "a tiling into {copies} copies that divides grains = {}",
+                        self.grains
+                    ),
+                ));
+            }
         }
         Ok(())
     }

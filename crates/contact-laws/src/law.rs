@@ -95,7 +95,16 @@ impl<S: Space> ContactForce<S> {
 pub trait ContactLaw<S: Space>: Send + Sync {
     /// Per-contact state carried from step to step (e.g. the tangential
     /// spring). `()` for laws that keep none, so they cost zero bytes.
-    type History: Copy + core::fmt::Debug + Default + PartialEq + Send + Sync + 'static;
+    /// [`crate::HistoryValues`] writes it as numbers, so that a settled
+    /// packing can be stored with its springs.
+    type History: Copy
+        + core::fmt::Debug
+        + Default
+        + PartialEq
+        + Send
+        + Sync
+        + crate::HistoryValues
+        + 'static;
 
     /// Whether the law can produce tangential forces. When `false` the law
     /// promises `tangential == 0` always, and the engine then skips spin,

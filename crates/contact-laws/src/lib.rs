@@ -46,6 +46,7 @@
 pub mod composite;
 pub mod damping;
 pub mod error;
+pub mod history;
 pub mod kind;
 pub mod lammps;
 pub mod law;
@@ -62,6 +63,7 @@ pub use damping::{
     Viscous, binary_collision, collision_restitution,
 };
 pub use error::ParameterError;
+pub use history::HistoryValues;
 pub use kind::{Kind, PairTable};
 pub use law::{ContactForce, ContactInput, ContactLaw};
 pub use normal::{Hertzian, Hookean, NormalLaw, PowerLaw};

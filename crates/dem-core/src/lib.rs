@@ -37,6 +37,7 @@
 pub mod domain;
 pub mod error;
 mod forces;
+pub mod history;
 pub mod io;
 mod neighbor;
 pub mod parallel;
@@ -47,6 +48,7 @@ pub mod snapshot;
 pub use contact_laws::{self, Angular, ContactLaw, Dim2, Dim3, Space, Vec2, Vec3, Vector};
 pub use domain::{Domain, Wall};
 pub use error::DemError;
+pub use history::SavedHistory;
 pub use parallel::Parallelism;
 pub use particles::Particles;
 pub use simulation::{

@@ -159,12 +159,26 @@ pub struct Simulation<S: Space, L: ContactLaw<S>> {
 }
 
 impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
-    /// Sets up a simulation and evaluates the initial forces.
+    /// Sets up a simulation and evaluates the initial forces (every contact
+    /// history at its default; see [`Simulation::with_history`] to restart
+    /// with saved springs).
     pub fn new(
         particles: Particles<S>,
         law: L,
         domain: Domain<S>,
         config: Config<S>,
+    ) -> Result<Self, DemError> {
+        Self::build(particles, law, domain, config, |_| Ok(()))
+    }
+
+    /// Sets up a simulation, runs `before` once the neighbour list is built,
+    /// then evaluates the initial forces.
+    pub(crate) fn build(
+        particles: Particles<S>,
+        law: L,
+        domain: Domain<S>,
+        config: Config<S>,
+        before: impl FnOnce(&mut Self) -> Result<(), DemError>,
     ) -> Result<Self, DemError> {
         config.validate()?;
         let pool = config.parallelism.pool()?;
@@ -196,8 +210,17 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             times: PhaseTimes::default(),
         };
         sim.rebuild()?;
+        before(&mut sim)?;
         sim.evaluate_forces(false)?;
         Ok(sim)
+    }
+
+    pub(crate) fn list(&self) -> &NeighborList<L::History> {
+        &self.list
+    }
+
+    pub(crate) fn particles_and_list(&mut self) -> (&Particles<S>, &mut NeighborList<L::History>) {
+        (&self.particles, &mut self.list)
     }
 
     /// The particles (array order may change at every rebuild; use ids).

@@ -293,7 +293,17 @@ fn impact<S: Space, L: ContactLaw<S>>(
         .with_skin(spec.skin * d_min)
         .with_parallelism(parallelism);
     cfg.max_overlap_ratio = spec.max_overlap;
-    let mut sim = Simulation::new(particles, law, bed.domain.clone(), cfg)?;
+    // The bed starts with its settled springs (a frictional packing without
+    // them is out of force balance: `contact_laws::history`). A bed saved
+    // under a law with another history layout (e.g. a frictionless bed
+    // under a frictional scene) has none that applies: it starts from zero.
+    let empty = dem_core::SavedHistory::default();
+    let history = if bed.history.len == <L::History as contact_laws::HistoryValues>::LEN {
+        &bed.history
+    } else {
+        &empty
+    };
+    let mut sim = Simulation::with_history(particles, law, bed.domain.clone(), cfg, history)?;
     let d = spec.intruder.diameter;
     let cap = spec.stop.cap_factor * (d / v0).min((d / g).sqrt());
     let expected_contact = (spec.intruder.gap * d_mean + d_mean) / v0;

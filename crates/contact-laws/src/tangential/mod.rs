@@ -62,8 +62,16 @@ pub struct TangentialInput<S: Space> {
 
 /// A tangential force law.
 pub trait TangentialLaw<S: Space>: Copy + core::fmt::Debug + Send + Sync + 'static {
-    /// Per-contact state (`()` for none).
-    type History: Copy + core::fmt::Debug + Default + PartialEq + Send + Sync + 'static;
+    /// Per-contact state (`()` for none), written as numbers by
+    /// [`crate::HistoryValues`].
+    type History: Copy
+        + core::fmt::Debug
+        + Default
+        + PartialEq
+        + Send
+        + Sync
+        + crate::HistoryValues
+        + 'static;
     /// Whether the law can produce a non-zero force.
     const ACTIVE: bool;
     /// Tangential force on `i`, updating the history.
