@@ -234,11 +234,11 @@ pub fn compare_derived(quick: bool, only: Option<&[String]>) -> Result<String, S
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "| pair | bed | position | F_max / unit | t_max v_b/D | bed steps |\n|---|---|---|---:|---:|---:|"
+        "F_max and t_max are the raw early-stage peak; positions are lateral fractions of the box.\n"
     );
     let _ = writeln!(
         s,
-        "(F_max and t_max are the raw early-stage peak; positions are lateral fractions of the box.)"
+        "| pair | bed | position | F_max / unit | t_max v_b/D | bed steps |\n|---|---|---|---:|---:|---:|"
     );
     let mut summary = Vec::new();
     let cache = BedCache::default_location();
