@@ -5,7 +5,7 @@
 use contact_laws::LawSpec;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{BedError, invalid, invalid_owned};
+use crate::error::{BedError, invalid};
 
 /// Grain diameters.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -542,13 +542,10 @@ impl BedSpec {
             }
             let copies = (p.tile as usize).pow(self.dimension as u32 - 1);
             if !self.grains.is_multiple_of(copies) {
-                return Err(invalid_owned(
+                return Err(invalid(
                     "protocol.tile",
-                    p.tile.to_string(),
-                    format!(
-                        "a tiling into {copies} copies that divides grains = {}",
-                        self.grains
-                    ),
+                    p.tile,
+                    "a tiling whose tile^(D−1) copies divide `grains` evenly",
                 ));
             }
         }

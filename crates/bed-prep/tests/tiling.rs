@@ -169,7 +169,7 @@ fn tiling_is_refused_where_it_cannot_be_seamless() {
     let mut odd = BedSpec::paper_3d(1_001);
     odd.protocol.tile = 2;
     let e = odd.validate().unwrap_err().to_string();
-    assert!(e.contains("protocol.tile") && e.contains("1001"), "{e}");
+    assert!(e.contains("protocol.tile") && e.contains("divide"), "{e}");
 
     let mut zero = BedSpec::paper_2d(200);
     zero.protocol.tile = 0;

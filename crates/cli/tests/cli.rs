@@ -283,6 +283,29 @@ fn bad_input_gives_one_clear_line_and_a_failure_code() {
         );
         assert!(t.contains("must be"), "{t}");
     }
+    // A tiling that cannot divide the bed (10,000 disks into 3 copies).
+    std::fs::write(
+        &path,
+        good.replacen(
+            "kinetic_threshold = 0.00000001",
+            "kinetic_threshold = 0.00000001\ntile = 3",
+            1,
+        ),
+    )
+    .unwrap();
+    let out = bin()
+        .args(["impact", "--scene", path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let t = text(&out);
+    assert!(!out.status.success(), "{t}");
+    assert_eq!(t.trim().lines().count(), 1, "{t}");
+    assert!(
+        t.contains("`bed.protocol.tile`")
+            && t.contains("divide `grains`")
+            && t.contains("bad.toml:"),
+        "{t}"
+    );
     std::fs::write(&path, good.replace("diameter = 7.0", "diameter = -7.0")).unwrap();
     let out = bin()
         .args(["impact", "--scene", path.to_str().unwrap()])
