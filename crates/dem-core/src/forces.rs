@@ -1,13 +1,4 @@
-//! The force pass and the closing (kick) pass.
-//!
-//! Time stepping is velocity Verlet with a *predicted* velocity for the
-//! velocity-dependent (dissipative) forces: the drift pass stores
-//! `ṽ = v_{n+½} + ½ dt a_n` (the first-order extrapolation of `v_{n+1}`),
-//! forces are evaluated with `x_{n+1}` and `ṽ`, and the closing pass completes
-//! `v_{n+1} = v_{n+½} + ½ dt a_{n+1} = ṽ + ½ dt (a_{n+1} − a_n)`. Damping
-//! evaluated with the half-step velocity `v_{n+½}` (LAMMPS's choice) lags by
-//! `½ dt` and makes an O(γ dt) error in the dissipated energy; the prediction
-//! makes it O(dt²).
+//! The force pass (the time stepping around it: [`crate::integrator`]).
 //!
 //! The force pass walks the half list by owner, slab by slab in three
 //! colours (see [`NeighborList`]): each owner adds its pair and wall forces
@@ -15,8 +6,7 @@
 //! colour run in parallel and never touch the same particle; owners reaching
 //! beyond the adjacent slabs run last, alone. Every particle's force is so
 //! summed in one fixed order, whatever the thread count, without a buffer
-//! per pair. The closing pass then moves the new forces into place and
-//! completes the velocities.
+//! per pair.
 
 use contact_laws::{
     ContactLaw, Kind, PairState, Space, WallState, effective_mass, pair_forces, wall_forces,
@@ -25,7 +15,6 @@ use rayon::prelude::*;
 
 use crate::domain::Wall;
 use crate::neighbor::NeighborList;
-use crate::parallel::CHUNK;
 
 /// Minimum-image data for the hot loop.
 #[derive(Copy, Clone, Debug)]
@@ -474,132 +463,4 @@ pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
         );
     }
     peak
-}
-
-/// The closing pass: moves the new forces (`new_force`, summed by the force
-/// pass) into `force`, resetting `new_force` to zero; then, if `kick`, the
-/// velocity completion `v = ṽ + ½ dt (F_new − F_old)/m` (and the same for
-/// spin). Returns the first particle whose force or velocity is not finite.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn kick_pass<S: Space>(
-    rot: bool,
-    new_force: &mut [S::Vector],
-    new_torque: &mut [S::Angular],
-    force: &mut [S::Vector],
-    torque: &mut [S::Angular],
-    velocity: &mut [S::Vector],
-    angular_velocity: &mut [S::Angular],
-    inv_mass: &[f64],
-    inv_inertia: &[f64],
-    half_dt: f64,
-    kick: bool,
-    pool: &rayon::ThreadPool,
-) -> Option<usize> {
-    pool.install(|| {
-        let bad_force = force
-            .par_chunks_mut(CHUNK)
-            .zip(velocity.par_chunks_mut(CHUNK))
-            .zip(new_force.par_chunks_mut(CHUNK))
-            .enumerate()
-            .filter_map(|(c, ((f, v), nf))| {
-                let base = c * CHUNK;
-                let mut bad = None;
-                for li in 0..f.len() {
-                    let i = base + li;
-                    let fi = std::mem::replace(&mut nf[li], S::zero());
-                    if kick {
-                        v[li] += (fi - f[li]) * (inv_mass[i] * half_dt);
-                    }
-                    f[li] = fi;
-                    if bad.is_none() && !(S::is_finite(&fi) && S::is_finite(&v[li])) {
-                        bad = Some(i);
-                    }
-                }
-                bad
-            })
-            .min();
-        if !rot {
-            return bad_force;
-        }
-        let bad_spin = torque
-            .par_chunks_mut(CHUNK)
-            .zip(angular_velocity.par_chunks_mut(CHUNK))
-            .zip(new_torque.par_chunks_mut(CHUNK))
-            .enumerate()
-            .filter_map(|(c, ((t, w), nt))| {
-                let base = c * CHUNK;
-                let mut bad = None;
-                for li in 0..t.len() {
-                    let i = base + li;
-                    let ti = std::mem::replace(&mut nt[li], S::zero_angular());
-                    if kick {
-                        w[li] += (ti - t[li]) * (inv_inertia[i] * half_dt);
-                    }
-                    t[li] = ti;
-                    if bad.is_none() && !S::angular_is_finite(&w[li]) {
-                        bad = Some(i);
-                    }
-                }
-                bad
-            })
-            .min();
-        match (bad_force, bad_spin) {
-            (Some(a), Some(b)) => Some(a.min(b)),
-            (a, b) => a.or(b),
-        }
-    })
-}
-
-/// Opening half of velocity Verlet (after the drag factor `decay`, if not 1):
-/// `v_{n+½} = v_n + ½ dt a_n`,
-/// `x += dt v_{n+½}`, then stores the predicted `ṽ = v_{n+½} + ½ dt a_n`
-/// (same for spin). Returns the largest squared displacement since the last
-/// rebuild.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn drift_pass<S: Space>(
-    rot: bool,
-    position: &mut [S::Vector],
-    velocity: &mut [S::Vector],
-    angular_velocity: &mut [S::Angular],
-    force: &[S::Vector],
-    torque: &[S::Angular],
-    reference: &[S::Vector],
-    inv_mass: &[f64],
-    inv_inertia: &[f64],
-    gravity: S::Vector,
-    dt: f64,
-    decay: f64,
-    pool: &rayon::ThreadPool,
-) -> f64 {
-    let half = 0.5 * dt;
-    pool.install(|| {
-        position
-            .par_chunks_mut(CHUNK)
-            .zip(velocity.par_chunks_mut(CHUNK))
-            .zip(angular_velocity.par_chunks_mut(CHUNK))
-            .enumerate()
-            .map(|(c, ((x, v), w))| {
-                let base = c * CHUNK;
-                let mut max_sq: f64 = 0.0;
-                for li in 0..x.len() {
-                    let i = base + li;
-                    if decay != 1.0 {
-                        v[li] *= decay;
-                        if rot {
-                            w[li] *= decay;
-                        }
-                    }
-                    let kick = (force[i] * inv_mass[i] + gravity) * half;
-                    let v_half = v[li] + kick;
-                    x[li] += v_half * dt;
-                    v[li] = v_half + kick;
-                    if rot {
-                        w[li] += torque[i] * (inv_inertia[i] * dt);
-                    }
-                    max_sq = max_sq.max(S::norm_squared(&(x[li] - reference[i])));
-                }
-                max_sq
-            })
-            .reduce(|| 0.0, f64::max)
-    })
 }

@@ -38,6 +38,7 @@ pub mod domain;
 pub mod error;
 mod forces;
 pub mod history;
+pub mod integrator;
 pub mod io;
 mod neighbor;
 pub mod parallel;

@@ -7,7 +7,8 @@ use contact_laws::{ContactLaw, Space};
 
 use crate::domain::Domain;
 use crate::error::{DemError, check_positive, invalid};
-use crate::forces::{OverlapPeak, Periods, State, drift_pass, kick_pass, pair_pass};
+use crate::forces::{OverlapPeak, Periods, State, pair_pass};
+use crate::integrator::{drift_pass, kick_pass};
 use crate::neighbor::NeighborList;
 use crate::parallel::Parallelism;
 use crate::particles::Particles;
