@@ -6,8 +6,8 @@
 //!
 //! 1. **Drift** (`drift_pass`), with the forces of the last step:
 //!    $$\mathbf v_{n+1/2} = \mathbf v_n + \tfrac{\Delta t}{2}\,\mathbf a_n,\qquad
-//!      \mathbf x_{n+1} = \mathbf x_n + \Delta t\,\mathbf v_{n+1/2},\qquad
-//!      \tilde{\mathbf v} = \mathbf v_{n+1/2} + \tfrac{\Delta t}{2}\,\mathbf a_n,$$
+//!    \mathbf x_{n+1} = \mathbf x_n + \Delta t\,\mathbf v_{n+1/2},\qquad
+//!    \tilde{\mathbf v} = \mathbf v_{n+1/2} + \tfrac{\Delta t}{2}\,\mathbf a_n,$$
 //!    with `a_n = F_n/m + g`; `ṽ` is the first-order prediction of
 //!    `v_{n+1}`, and the spin is predicted the same way,
 //!    `ω̃ = ω_n + Δt τ_n/I`. A background drag `γ` first scales `v` and `ω`
@@ -16,7 +16,7 @@
 //!    `ω̃`: `F_{n+1}`, `τ_{n+1}`.
 //! 3. **Kick** (`kick_pass`):
 //!    $$\mathbf v_{n+1} = \mathbf v_{n+1/2} + \tfrac{\Delta t}{2}\,\mathbf a_{n+1}
-//!      = \tilde{\mathbf v} + \tfrac{\Delta t}{2m}\,(\mathbf F_{n+1} - \mathbf F_n),$$
+//!    = \tilde{\mathbf v} + \tfrac{\Delta t}{2m}\,(\mathbf F_{n+1} - \mathbf F_n),$$
 //!    and `ω_{n+1} = ω̃ + Δt (τ_{n+1} − τ_n)/(2I)`.
 //!
 //! Why the prediction: damping evaluated with the half-step velocity
