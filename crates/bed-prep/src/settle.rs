@@ -392,31 +392,13 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
                 streak >= p.verify_checks || checks >= 20
             })? && streak >= p.verify_checks;
             if passed {
-                let metrics = BedMetrics::measure(&sim, spec, run.steps, dt);
-                let domain = sim.domain().clone();
-                let history = sim.saved_history();
-                return Ok(Bed {
-                    spec: spec.clone(),
-                    particles: sim.into_particles(),
-                    domain,
-                    metrics,
-                    history,
-                });
+                return Ok(finished(sim, spec, run.steps, dt));
             }
         }
         Some((max_overlap, relax)) => {
             check_overlaps(&sim, max_overlap)?;
             if holds(&sim, spec.gravity, 1.0) {
-                let metrics = BedMetrics::measure(&sim, spec, 0, dt);
-                let domain = sim.domain().clone();
-                let history = sim.saved_history();
-                return Ok(Bed {
-                    spec: spec.clone(),
-                    particles: sim.into_particles(),
-                    domain,
-                    metrics,
-                    history,
-                });
+                return Ok(finished(sim, spec, 0, dt));
             }
             if !relax {
                 return Err(not_settled(&sim, 0, false));
@@ -478,16 +460,26 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
     if !done {
         return Err(not_settled(&sim, steps, true));
     }
+    Ok(finished(sim, spec, steps, dt))
+}
+
+/// The bed as the simulation holds it: measured, with its contact history.
+fn finished<S: Space, L: ContactLaw<S>>(
+    sim: Simulation<S, L>,
+    spec: &BedSpec,
+    steps: u64,
+    dt: f64,
+) -> Bed<S> {
     let metrics = BedMetrics::measure(&sim, spec, steps, dt);
     let domain = sim.domain().clone();
     let history = sim.saved_history();
-    Ok(Bed {
+    Bed {
         spec: spec.clone(),
         particles: sim.into_particles(),
         domain,
         metrics,
         history,
-    })
+    }
 }
 
 struct Runner<'a, F> {

@@ -45,17 +45,8 @@ impl LawVisitor<Dim3> for Restart<'_> {
         let d = 2.0 * bed.particles.radii().iter().sum::<f64>() / n;
         let mut worst = (0.0f64, 0.0f64, 0.0f64);
         sim.run(self.steps, |s| {
-            let p = s.particles();
-            let ke = s.kinetic_energy() / n / (m * g * d);
-            let v = p.velocities().iter().map(|v| v.norm()).fold(0.0, f64::max) / (g * d).sqrt();
-            let weight: f64 = p.masses().iter().map(|m| m * g).sum();
-            let residual: f64 = p
-                .forces()
-                .iter()
-                .zip(p.masses())
-                .map(|(f, m)| (f + Dim3::from_fn(|k| if k == 2 { -m * g } else { 0.0 })).norm())
-                .sum::<f64>()
-                / weight;
+            // The bed's own numbers (bed_prep::metrics), every step.
+            let (ke, v, residual) = bed_prep::metrics::static_numbers(s, g, m, d);
             worst = (worst.0.max(ke), worst.1.max(v), worst.2.max(residual));
             std::ops::ControlFlow::Continue(())
         })

@@ -7,40 +7,12 @@
 //! (μ = 0.5) looser, φ ≈ 0.58–0.63 with Z between 4 and 6. Small beds
 //! have boundary layers, so the bands are a few percent wide.
 
+mod common;
+
 use bed_prep::{Bed, BedSpec, Sides, settle};
+use common::check_static;
 use contact_laws::LawSpec;
 use dem_core::{Dim2, Dim3, Parallelism};
-
-fn check_static(bed_metrics: &bed_prep::BedMetrics, spec: &BedSpec) {
-    let p = &spec.protocol;
-    assert!(
-        bed_metrics.kinetic_per_grain < p.kinetic_threshold,
-        "KE {}",
-        bed_metrics.kinetic_per_grain
-    );
-    assert!(
-        bed_metrics.load_bearing_max_speed < p.speed_threshold,
-        "load-bearing v {}",
-        bed_metrics.load_bearing_max_speed
-    );
-    assert!(
-        bed_metrics.rattler_max_speed < p.rattler_speed_threshold,
-        "rattler v {}",
-        bed_metrics.rattler_max_speed
-    );
-    // The overall maximum is the larger of the two groups' maxima.
-    assert_eq!(
-        bed_metrics.max_speed,
-        bed_metrics
-            .load_bearing_max_speed
-            .max(bed_metrics.rattler_max_speed)
-    );
-    assert!(
-        bed_metrics.force_residual < p.force_threshold,
-        "residual {}",
-        bed_metrics.force_residual
-    );
-}
 
 #[test]
 fn frictionless_2d_bed_is_static_dense_and_hydrostatic() {

@@ -4,32 +4,11 @@
 //! pass the same static criterion; its grains are the parent's, shifted by
 //! whole copy widths.
 
-use bed_prep::{Bed, BedCache, BedSpec, Sides, settle, tile};
-use dem_core::{Dim2, Dim3, Parallelism, Space};
+mod common;
 
-fn check_static(m: &bed_prep::BedMetrics, spec: &BedSpec) {
-    let p = &spec.protocol;
-    assert!(
-        m.kinetic_per_grain < p.kinetic_threshold,
-        "KE {}",
-        m.kinetic_per_grain
-    );
-    assert!(
-        m.load_bearing_max_speed < p.speed_threshold,
-        "load-bearing v {}",
-        m.load_bearing_max_speed
-    );
-    assert!(
-        m.rattler_max_speed < p.rattler_speed_threshold,
-        "rattler v {}",
-        m.rattler_max_speed
-    );
-    assert!(
-        m.force_residual < p.force_threshold,
-        "residual {}",
-        m.force_residual
-    );
-}
+use bed_prep::{Bed, BedCache, BedSpec, Sides, settle, tile};
+use common::check_static;
+use dem_core::{Dim2, Dim3, Parallelism, Space};
 
 /// The tiled bed against its parent: same structure numbers, and every
 /// copied grain within `moved` of its parent grain shifted by whole copy
