@@ -32,6 +32,7 @@
 //! [`lammps`]. `--laws [--repeats R]` runs scene (c) under each contact law
 //! instead (see [`laws`]).
 
+mod active;
 mod beds;
 mod figures;
 mod lammps;
@@ -118,6 +119,7 @@ fn main() -> ExitCode {
         Some("beds") => beds_command(&args[1..]),
         Some("figures") => figures_command(&args[1..]),
         Some("tradeoff") => tradeoff_command(&args[1..]),
+        Some("active") => active_command(&args[1..]),
         Some("beds-one") => {
             let quick = args.iter().any(|a| a == "--quick");
             match args.get(1) {
@@ -129,7 +131,7 @@ fn main() -> ExitCode {
             }
         }
         _ => Err(
-            "usage: cargo xtask figures [--quick] [--only fig3a,…] [--out DIR] [--threads N] [--code-version V] | tradeoff [--quick] [--out DIR] [--threads N] [--code-version V] | beds [--quick] [--only …] [--compare-derived] | lammps-laws | bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write] [--laws [--repeats R]]".into(),
+            "usage: cargo xtask figures [--quick] [--only fig3a,…] [--out DIR] [--threads N] [--code-version V] | tradeoff [--quick] [--out DIR] [--threads N] [--code-version V] | active [--quick] [--only 2d10k,3d20k,3d100k] [--speeds 0.1,…] [--out DIR] [--threads N] | beds [--quick] [--only …] [--compare-derived] | lammps-laws | bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write] [--laws [--repeats R]]".into(),
         ),
     };
     match result {
@@ -387,6 +389,42 @@ fn tradeoff_command(args: &[String]) -> Result<(), String> {
         .parent()
         .ok_or("no workspace root")?;
     tradeoff::run(root, &opts)
+}
+
+/// `cargo xtask active`.
+fn active_command(args: &[String]) -> Result<(), String> {
+    let mut opts = active::Options {
+        quick: false,
+        only: None,
+        speeds: None,
+        out: None,
+        threads: 2,
+    };
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--quick" => opts.quick = true,
+            "--only" => {
+                let v = it.next().ok_or("`--only` needs a list")?;
+                opts.only = Some(v.split(',').map(str::to_string).collect());
+            }
+            "--speeds" => {
+                let v = it.next().ok_or("`--speeds` needs a list")?;
+                let speeds: Result<Vec<f64>, _> = v.split(',').map(str::parse).collect();
+                opts.speeds = Some(speeds.map_err(|_| format!("bad --speeds {v:?}"))?);
+            }
+            "--out" => {
+                let v = it.next().ok_or("`--out` needs a folder")?;
+                opts.out = Some(v.into());
+            }
+            "--threads" => opts.threads = threads_arg(it.next())?,
+            other => return Err(format!("unknown option {other:?} for active")),
+        }
+    }
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .ok_or("no workspace root")?;
+    active::run(root, &opts)
 }
 
 fn beds_command(args: &[String]) -> Result<(), String> {

@@ -58,11 +58,18 @@ enum Command {
         /// times since launch, comma separated, into the output folder.
         #[arg(long, value_delimiter = ',')]
         snapshots: Vec<f64>,
-        /// Accuracy preset (sets the time step; measured in
-        /// figures/TRADEOFF.md): fast (t_c/20, F_max within 5 %), balanced
-        /// (t_c/100, 1 %), precise (t_c/400, 0.14 %); the default step is t_c/50.
+        /// Accuracy preset (sets the time step, measured in
+        /// figures/TRADEOFF.md, and the active region at ε = 1e-2, measured in
+        /// figures/ACTIVE.md): fast (t_c/20, F_max within 5 %), balanced
+        /// (t_c/100, 1 %), precise (t_c/400, 0.14 %); the default step is
+        /// t_c/50, with every grain integrated.
         #[arg(long)]
         accuracy: Option<intruder::accuracy::Accuracy>,
+        /// Active region: freeze every grain until a moving neighbour's
+        /// force has changed by more than this fraction of the bed's mean
+        /// contact force, in (0, 1] (saving and error in figures/ACTIVE.md).
+        #[arg(long)]
+        active_region: Option<f64>,
     },
     /// Run a sweep described by a TOML file (resumable).
     Sweep {
@@ -343,10 +350,14 @@ fn run(cli: Cli) -> Result<(), String> {
             out,
             snapshots,
             accuracy,
+            active_region,
         } => {
             let mut spec = read_scene(scene.as_deref())?;
             if let Some(a) = accuracy {
                 a.apply(&mut spec);
+            }
+            if active_region.is_some() {
+                spec.active_region = active_region;
             }
             if let Some(r) = speed_ratio {
                 if !(r.is_finite() && r > 0.0) {

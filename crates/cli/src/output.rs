@@ -38,6 +38,13 @@ pub fn print_summary(rec: &ImpactRecord) {
         "v0/v_b = {:.4e} (v0 = {:.4e}), M g = {:.4e}, {} steps at dt = {:.3e}, stopped: {:?}, {:.1} s",
         s.speed_ratio, rec.spec.intruder.speed, s.weight, s.steps, s.dt, s.stop, secs
     );
+    if let Some(moving) = rec.moving_steps {
+        let all = rec.bodies as f64 * rec.samples.len() as f64;
+        println!(
+            "active region: {moving} moving particle-steps of {all:.0} ({:.2}× fewer)",
+            all / moving.max(1) as f64
+        );
+    }
     println!(
         "F_max (early stage, raw)      = {:.5e}  = {:.5e} {fu}  = {:.3} M g",
         s.f_max_raw,

@@ -13,6 +13,7 @@ use contact_laws::{
 };
 use rayon::prelude::*;
 
+use crate::active::FROZEN;
 use crate::domain::Wall;
 use crate::neighbor::NeighborList;
 
@@ -73,6 +74,10 @@ pub(crate) struct State<'a, S: Space> {
     pub radius: &'a [f64],
     pub mass: &'a [f64],
     pub kind: &'a [Kind],
+    /// The active region's mobility and disturbed flags (read only by the
+    /// `ACTIVE` pass; see [`crate::active`]).
+    pub mobility: &'a [u8],
+    pub disturbed: &'a [u8],
 }
 
 /// The part of an accumulator array one slab may add into: its own
@@ -179,6 +184,7 @@ fn windows<'a, T>(
 /// The history of the owners `owners`, with the index of their first pair
 /// and first wall entry.
 struct Chunk<'a, H> {
+    slab: usize,
     owners: std::ops::Range<usize>,
     pair_start: usize,
     wall_start: usize,
@@ -206,7 +212,7 @@ impl<S: Space, L: ContactLaw<S>> Owners<'_, S, L> {
     /// and wall entry `wall_base` on.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn run<const PERIODIC: bool>(
+    fn run<const PERIODIC: bool, const ACTIVE: bool>(
         &self,
         i: usize,
         history: &mut [L::History],
@@ -215,11 +221,12 @@ impl<S: Space, L: ContactLaw<S>> Owners<'_, S, L> {
         wall_base: usize,
         force: &mut Window<'_, S::Vector>,
         torque: &mut Window<'_, S::Angular>,
+        wake: &mut Window<'_, u32>,
         peak: &mut OverlapPeak,
     ) {
         let pairs = self.offsets[i] as usize..self.offsets[i + 1] as usize;
         let walls = self.wall_offsets[i] as usize..self.wall_offsets[i + 1] as usize;
-        owner_pass::<S, L, PERIODIC>(
+        owner_pass::<S, L, PERIODIC, ACTIVE>(
             self.law,
             self.state,
             i,
@@ -232,6 +239,7 @@ impl<S: Space, L: ContactLaw<S>> Owners<'_, S, L> {
             self.dt,
             force,
             torque,
+            wake,
             peak,
         );
     }
@@ -239,10 +247,12 @@ impl<S: Space, L: ContactLaw<S>> Owners<'_, S, L> {
 
 /// Adds the contact forces of owner `i`'s pairs (`partners`, `history`) and
 /// walls (`wall_ids`, `wall_history`) to `i` and (reactions) to its
-/// partners, all of which lie in the windows.
+/// partners, all of which lie in the windows. With `ACTIVE` (the active
+/// region, [`crate::active`]), pairs of two frozen bodies are skipped, and a
+/// disturbed moving member marks its frozen partner in `wake`.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn owner_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
+fn owner_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool, const ACTIVE: bool>(
     law: &L,
     state: &State<'_, S>,
     i: usize,
@@ -255,9 +265,20 @@ fn owner_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
     dt: f64,
     force: &mut Window<'_, S::Vector>,
     torque: &mut Window<'_, S::Angular>,
+    wake: &mut Window<'_, u32>,
     peak: &mut OverlapPeak,
 ) {
     let rot = L::TANGENTIAL;
+    let moving_i = !ACTIVE || state.mobility[i] != FROZEN;
+    if ACTIVE
+        && !moving_i
+        && partners
+            .iter()
+            .all(|&j| state.mobility[j as usize] == FROZEN)
+    {
+        // At rest among bodies at rest: nothing changes.
+        return;
+    }
     let xi = state.position[i];
     let vi = state.velocity[i];
     let wi = state.angular_velocity[i];
@@ -273,6 +294,20 @@ fn owner_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
     let mut ti = S::zero_angular();
     for (h, &j) in history.iter_mut().zip(partners) {
         let j = j as usize;
+        if ACTIVE {
+            let moving_j = state.mobility[j] != FROZEN;
+            if !moving_i {
+                if !moving_j {
+                    // Both at rest: the pair is as it was (history kept).
+                    continue;
+                }
+                if state.disturbed[j] != 0 {
+                    wake.add(i, 1);
+                }
+            } else if !moving_j && state.disturbed[i] != 0 {
+                wake.add(j, 1);
+            }
+        }
         let mut d = xi - state.position[j];
         if PERIODIC {
             d = periods.image::<S>(d);
@@ -325,6 +360,8 @@ fn owner_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
             None => *h = L::History::default(),
         }
     }
+    // A frozen body's walls are as they were.
+    let wall_ids = if moving_i { wall_ids } else { &[] };
     for (h, &w) in wall_history.iter_mut().zip(wall_ids) {
         let wall = &walls[w as usize];
         let contact = WallState {
@@ -360,11 +397,12 @@ fn owner_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
 /// (which must hold zeros), the slabs in three colours and then the serial
 /// owners. Returns the overlap peak.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
+pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool, const ACTIVE: bool>(
     law: &L,
     state: &State<'_, S>,
     force: &mut [S::Vector],
     torque: &mut [S::Angular],
+    wake: &mut [u32],
     list: &mut NeighborList<L::History>,
     walls: &[Wall<S>],
     periods: Periods,
@@ -389,6 +427,37 @@ pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
     };
     debug_assert_eq!(*bounds.last().unwrap_or(&0) as usize, n);
     let cyclic = list.slab_cyclic;
+    // With the active region: whether a slab or one next to it (where a
+    // non-serial owner's partners lie) holds a moving body; the others
+    // have nothing to compute.
+    let near_moving: Vec<bool> = if ACTIVE {
+        let moving: Vec<bool> = bounds
+            .windows(2)
+            .map(|w| {
+                state.mobility[w[0] as usize..w[1] as usize]
+                    .iter()
+                    .any(|&m| m != FROZEN)
+            })
+            .collect();
+        let slabs = moving.len();
+        (0..slabs)
+            .map(|s| {
+                let below = if s > 0 {
+                    moving[s - 1]
+                } else {
+                    cyclic && slabs >= 3 && moving[slabs - 1]
+                };
+                let above = if s + 1 < slabs {
+                    moving[s + 1]
+                } else {
+                    cyclic && slabs >= 3 && moving[0]
+                };
+                below || moving[s] || above
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
     // Each slab's history, split at the slab boundaries, sorted by colour.
     let mut colours: [Vec<Chunk<'_, L::History>>; 3] = Default::default();
     {
@@ -401,6 +470,7 @@ pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
             let (h1, h2) = std::mem::take(&mut h).split_at_mut(pb - pa);
             let (wh1, wh2) = std::mem::take(&mut wh).split_at_mut(wb - wa);
             colours[s % 3].push(Chunk {
+                slab: s,
                 owners: a..b,
                 pair_start: pa,
                 wall_start: wa,
@@ -417,12 +487,17 @@ pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
         for (colour, chunks) in colours.into_iter().enumerate() {
             let fw = windows(&mut *force, bounds, colour, cyclic);
             let tw = windows(&mut *torque, bounds, colour, cyclic);
+            let ww = windows(&mut *wake, bounds, colour, cyclic);
             let p = chunks
                 .into_par_iter()
                 .zip(fw)
                 .zip(tw)
-                .map(|((c, mut fw), mut tw)| {
+                .zip(ww)
+                .map(|(((c, mut fw), mut tw), mut ww)| {
                     let mut peak = OverlapPeak::NONE;
+                    if ACTIVE && !near_moving[c.slab] {
+                        return peak;
+                    }
                     // Serial owners of this slab are skipped here.
                     let mut next = serial.partition_point(|&o| (o as usize) < c.owners.start);
                     for i in c.owners.clone() {
@@ -430,7 +505,7 @@ pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
                             next += 1;
                             continue;
                         }
-                        owners.run::<PERIODIC>(
+                        owners.run::<PERIODIC, ACTIVE>(
                             i,
                             c.history,
                             c.pair_start,
@@ -438,6 +513,7 @@ pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
                             c.wall_start,
                             &mut fw,
                             &mut tw,
+                            &mut ww,
                             &mut peak,
                         );
                     }
@@ -450,8 +526,9 @@ pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
     });
     // The serial owners, one at a time, in index order, over whole arrays.
     let (mut fw, mut tw) = (Window::whole(force), Window::whole(torque));
+    let mut ww = Window::whole(wake);
     for &i in serial {
-        owners.run::<PERIODIC>(
+        owners.run::<PERIODIC, ACTIVE>(
             i as usize,
             &mut list.history,
             0,
@@ -459,6 +536,7 @@ pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool>(
             0,
             &mut fw,
             &mut tw,
+            &mut ww,
             &mut peak,
         );
     }

@@ -25,6 +25,9 @@
 //! velocity-dependent forces the scheme is the usual velocity Verlet:
 //! second order, time-reversible and symplectic.
 //!
+//! With the active region on ([`crate::active`]), only active bodies drift
+//! and kick; the others keep their position and velocity.
+//!
 //! Both passes run over fixed chunks in parallel; each particle's update
 //! reads only its own data, so the result does not depend on the thread
 //! count.
@@ -32,15 +35,20 @@
 use contact_laws::Space;
 use rayon::prelude::*;
 
+use crate::active::{ACTIVE, FROZEN};
 use crate::parallel::CHUNK;
 
 /// The closing pass: moves the new forces (`new_force`, summed by the force
 /// pass) into `force`, resetting `new_force` to zero; then, if `kick`, the
 /// velocity completion `v = ṽ + ½ dt (F_new − F_old)/m` (and the same for
-/// spin). Returns the first particle whose force or velocity is not finite.
+/// spin), for active bodies only when `mobility` is not empty. A frozen
+/// body is left alone: its summed reactions stay in `new_force` (reset when
+/// it wakes, `crate::active::update`). Returns the first particle whose
+/// force or velocity is not finite.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn kick_pass<S: Space>(
     rot: bool,
+    mobility: &[u8],
     new_force: &mut [S::Vector],
     new_torque: &mut [S::Angular],
     force: &mut [S::Vector],
@@ -53,6 +61,8 @@ pub(crate) fn kick_pass<S: Space>(
     kick: bool,
     pool: &rayon::ThreadPool,
 ) -> Option<usize> {
+    let every = mobility.is_empty();
+    let moves = |i: usize| every || mobility[i] == ACTIVE;
     pool.install(|| {
         let bad_force = force
             .par_chunks_mut(CHUNK)
@@ -64,8 +74,11 @@ pub(crate) fn kick_pass<S: Space>(
                 let mut bad = None;
                 for li in 0..f.len() {
                     let i = base + li;
+                    if !every && mobility[i] == FROZEN {
+                        continue;
+                    }
                     let fi = std::mem::replace(&mut nf[li], S::zero());
-                    if kick {
+                    if kick && moves(i) {
                         v[li] += (fi - f[li]) * (inv_mass[i] * half_dt);
                     }
                     f[li] = fi;
@@ -89,8 +102,11 @@ pub(crate) fn kick_pass<S: Space>(
                 let mut bad = None;
                 for li in 0..t.len() {
                     let i = base + li;
+                    if !every && mobility[i] == FROZEN {
+                        continue;
+                    }
                     let ti = std::mem::replace(&mut nt[li], S::zero_angular());
-                    if kick {
+                    if kick && moves(i) {
                         w[li] += (ti - t[li]) * (inv_inertia[i] * half_dt);
                     }
                     t[li] = ti;
@@ -111,11 +127,12 @@ pub(crate) fn kick_pass<S: Space>(
 /// Opening half of velocity Verlet (after the drag factor `decay`, if not 1):
 /// `v_{n+½} = v_n + ½ dt a_n`,
 /// `x += dt v_{n+½}`, then stores the predicted `ṽ = v_{n+½} + ½ dt a_n`
-/// (same for spin). Returns the largest squared displacement since the last
-/// rebuild.
+/// (same for spin), for active bodies only when `mobility` is not empty.
+/// Returns the largest squared displacement since the last rebuild.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn drift_pass<S: Space>(
     rot: bool,
+    mobility: &[u8],
     position: &mut [S::Vector],
     velocity: &mut [S::Vector],
     angular_velocity: &mut [S::Angular],
@@ -130,6 +147,7 @@ pub(crate) fn drift_pass<S: Space>(
     pool: &rayon::ThreadPool,
 ) -> f64 {
     let half = 0.5 * dt;
+    let every = mobility.is_empty();
     pool.install(|| {
         position
             .par_chunks_mut(CHUNK)
@@ -141,6 +159,9 @@ pub(crate) fn drift_pass<S: Space>(
                 let mut max_sq: f64 = 0.0;
                 for li in 0..x.len() {
                     let i = base + li;
+                    if !every && mobility[i] != ACTIVE {
+                        continue;
+                    }
                     if decay != 1.0 {
                         v[li] *= decay;
                         if rot {

@@ -34,6 +34,7 @@
 //! # Ok::<(), dem_core::DemError>(())
 //! ```
 
+pub mod active;
 pub mod domain;
 pub mod error;
 mod forces;
@@ -46,6 +47,7 @@ pub mod particles;
 pub mod simulation;
 pub mod snapshot;
 
+pub use active::ActiveRegion;
 pub use contact_laws::{self, Angular, ContactLaw, Dim2, Dim3, Space, Vec2, Vec3, Vector};
 pub use domain::{Domain, Wall};
 pub use error::DemError;

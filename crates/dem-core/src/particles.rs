@@ -36,6 +36,11 @@ pub struct Particles<S: Space> {
     pub(crate) kind: Vec<Kind>,
     /// `index[id]` = current position in the arrays.
     pub(crate) index: Vec<u32>,
+    /// The active region's per-body state (empty when it is off; see
+    /// [`crate::active`]): mobility, disturbed flag, force at rest.
+    pub(crate) mobility: Vec<u8>,
+    pub(crate) disturbed: Vec<u8>,
+    pub(crate) rest_force: Vec<S::Vector>,
 }
 
 impl<S: Space> Default for Particles<S> {
@@ -60,6 +65,9 @@ impl<S: Space> Particles<S> {
             inv_inertia: Vec::new(),
             kind: Vec::new(),
             index: Vec::new(),
+            mobility: Vec::new(),
+            disturbed: Vec::new(),
+            rest_force: Vec::new(),
         }
     }
 
@@ -110,6 +118,12 @@ impl<S: Space> Particles<S> {
         self.inv_inertia
             .push(1.0 / (S::INERTIA_FACTOR * mass * radius * radius));
         self.kind.push(kind);
+        if !self.mobility.is_empty() {
+            // A body added while the active region is on moves.
+            self.mobility.push(crate::active::ACTIVE);
+            self.disturbed.push(0);
+            self.rest_force.push(S::zero());
+        }
         Ok(id)
     }
 
@@ -185,6 +199,9 @@ impl<S: Space> Particles<S> {
     /// Reorders every array so that new index `k` holds old index `order[k]`.
     pub(crate) fn permute(&mut self, order: &[u32]) {
         fn apply<T: Copy>(v: &mut Vec<T>, order: &[u32]) {
+            if v.is_empty() {
+                return;
+            }
             let new: Vec<T> = order.iter().map(|&o| v[o as usize]).collect();
             *v = new;
         }
@@ -199,6 +216,9 @@ impl<S: Space> Particles<S> {
         apply(&mut self.inv_mass, order);
         apply(&mut self.inv_inertia, order);
         apply(&mut self.kind, order);
+        apply(&mut self.mobility, order);
+        apply(&mut self.disturbed, order);
+        apply(&mut self.rest_force, order);
         for (k, &id) in self.id.iter().enumerate() {
             self.index[id as usize] = k as u32;
         }

@@ -5,6 +5,7 @@ use std::time::{Duration, Instant};
 
 use contact_laws::{ContactLaw, Space};
 
+use crate::active::ActiveRegion;
 use crate::domain::Domain;
 use crate::error::{DemError, check_positive, invalid};
 use crate::forces::{OverlapPeak, Periods, State, pair_pass};
@@ -140,11 +141,11 @@ impl PhaseTimes {
 /// # Ok::<(), dem_core::DemError>(())
 /// ```
 pub struct Simulation<S: Space, L: ContactLaw<S>> {
-    particles: Particles<S>,
+    pub(crate) particles: Particles<S>,
     law: L,
     domain: Domain<S>,
     config: Config<S>,
-    pool: rayon::ThreadPool,
+    pub(crate) pool: rayon::ThreadPool,
     list: NeighborList<L::History>,
     reference: Vec<S::Vector>,
     periods: Periods,
@@ -157,6 +158,11 @@ pub struct Simulation<S: Space, L: ContactLaw<S>> {
     new_force: Vec<S::Vector>,
     new_torque: Vec<S::Angular>,
     times: PhaseTimes,
+    /// The active region, when on (`crate::active`), its wake marks
+    /// (scratch) and the number of moving bodies.
+    pub(crate) active: Option<ActiveRegion>,
+    pub(crate) wake: Vec<u32>,
+    pub(crate) moving: usize,
 }
 
 impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
@@ -209,6 +215,9 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             new_force: Vec::new(),
             new_torque: Vec::new(),
             times: PhaseTimes::default(),
+            active: None,
+            wake: Vec::new(),
+            moving: 0,
         };
         sim.rebuild()?;
         before(&mut sim)?;
@@ -318,6 +327,12 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             &self.pool,
         )?;
         self.reference.clone_from(&self.particles.position);
+        if self.active.is_some() {
+            // Frozen bodies' partial sums stay in the scratch between passes
+            // (`crate::active`); the rebuild reorders the bodies under them.
+            self.new_force.fill(S::zero());
+            self.new_torque.fill(S::zero_angular());
+        }
         self.stale = false;
         Ok(())
     }
@@ -352,37 +367,39 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             radius: &p.radius,
             mass: &p.mass,
             kind: &p.kind,
+            mobility: &p.mobility,
+            disturbed: &p.disturbed,
         };
         let start = Instant::now();
-        let peak = if self.domain.any_periodic() {
-            pair_pass::<S, L, true>(
-                &self.law,
-                &state,
-                &mut self.new_force,
-                &mut self.new_torque,
-                &mut self.list,
-                &self.domain.walls,
-                self.periods,
-                self.config.dt,
-                &self.pool,
-            )
-        } else {
-            pair_pass::<S, L, false>(
-                &self.law,
-                &state,
-                &mut self.new_force,
-                &mut self.new_torque,
-                &mut self.list,
-                &self.domain.walls,
-                self.periods,
-                self.config.dt,
-                &self.pool,
-            )
+        let active = self.active.is_some();
+        self.wake.resize(if active { p.len() } else { 0 }, 0);
+        macro_rules! pass {
+            ($periodic:literal, $active:literal) => {
+                pair_pass::<S, L, $periodic, $active>(
+                    &self.law,
+                    &state,
+                    &mut self.new_force,
+                    &mut self.new_torque,
+                    &mut self.wake,
+                    &mut self.list,
+                    &self.domain.walls,
+                    self.periods,
+                    self.config.dt,
+                    &self.pool,
+                )
+            };
+        }
+        let peak = match (self.domain.any_periodic(), active) {
+            (true, false) => pass!(true, false),
+            (false, false) => pass!(false, false),
+            (true, true) => pass!(true, true),
+            (false, true) => pass!(false, true),
         };
         let paired = Instant::now();
         self.times.pair += paired - start;
         let bad = kick_pass::<S>(
             L::TANGENTIAL,
+            &p.mobility,
             &mut self.new_force,
             &mut self.new_torque,
             &mut p.force,
@@ -395,6 +412,19 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             kick,
             &self.pool,
         );
+        if let Some(region) = self.active {
+            self.moving = crate::active::update::<S>(
+                &mut p.mobility,
+                &mut p.disturbed,
+                &mut self.wake,
+                &mut self.new_force,
+                &mut self.new_torque,
+                &p.force,
+                &p.rest_force,
+                region.force_tolerance,
+                &self.pool,
+            );
+        }
         self.times.kick += paired.elapsed();
         self.max_overlap_ratio = peak.ratio;
         if let Some(i) = bad {
@@ -435,6 +465,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
         let p = &mut self.particles;
         let max_sq = drift_pass::<S>(
             L::TANGENTIAL,
+            &p.mobility,
             &mut p.position,
             &mut p.velocity,
             &mut p.angular_velocity,

@@ -27,11 +27,24 @@
 //! The scene default, t_c/50, lies between `fast` and `balanced`: 2.5 %
 //! in 3D at v_b, ≤ 0.28 % elsewhere.
 //!
+//! Every preset also switches the **active region** on
+//! ([`ImpactSpec::active_region`], ε = 1e-2), by the rule stated in
+//! `xtask/src/active.rs` (the largest measured ε whose worst F_max error off
+//! the plateau is at most a tenth of the preset's bound), measured by
+//! `cargo xtask active` (`figures/ACTIVE.md`, 2-core machine, 2026-12-16):
+//! off the plateau (v0/v_b = 0.1 and 1 on the 2D 10k, 3D 20k and 3D 100k
+//! beds) its F_max error is ≤ 1.8e-5 and t_max is unchanged, for 6.7–145×
+//! fewer particle-steps (1.6–3.6× less wall time: the neighbour rebuilds
+//! still cover every grain). On the plateau (v0/v_b = 1e-3 in 2D, 1e-2 in
+//! 3D) the raw peak moved by up to 21 % (2D), a spike as sensitive to any
+//! perturbation as it is to the step; the envelope check warns there.
+//!
 //! ```
 //! use intruder::{ImpactSpec, accuracy::Accuracy};
 //! let mut spec = ImpactSpec::paper_fig3a(10_000, 0.1);
 //! "precise".parse::<Accuracy>().unwrap().apply(&mut spec);
 //! assert_eq!(spec.dt_fraction, 1.0 / 400.0);
+//! assert_eq!(spec.active_region, Some(1e-2));
 //! assert!("exact".parse::<Accuracy>().is_err());
 //! ```
 
@@ -82,9 +95,15 @@ impl Accuracy {
         }
     }
 
-    /// Sets the scene's step.
+    /// Its active region's wake tolerance ε (the same for all three).
+    pub fn active_region(self) -> Option<f64> {
+        Some(1e-2)
+    }
+
+    /// Sets the scene's step and active region.
     pub fn apply(self, spec: &mut ImpactSpec) {
         spec.dt_fraction = self.dt_fraction();
+        spec.active_region = self.active_region();
     }
 }
 

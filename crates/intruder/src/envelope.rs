@@ -102,6 +102,15 @@ pub fn check(spec: &ImpactSpec) -> Vec<EnvelopeWarning> {
         }
     };
     let grains = &spec.bed.law;
+    if spec.active_region.is_some() {
+        outside(
+            "v0/v_b with the active region",
+            spec.intruder.speed / spec.vb(),
+            0.1,
+            f64::INFINITY,
+            "≥ 0.1 (figures/ACTIVE.md; slower, on the plateau, F_max moved by up to 21 %)",
+        );
+    }
     outside(
         "v0/v_b",
         spec.intruder.speed / spec.vb(),

@@ -82,6 +82,10 @@ pub struct ImpactRecord {
     /// stability limit `max_overlap` stops a run above it).
     #[serde(default)]
     pub max_overlap: f64,
+    /// With the active region on: the moving bodies summed over the steps
+    /// (the particle-steps integrated; the full run's are `bodies × steps`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moving_steps: Option<u64>,
     /// `Some(diagnostic)` if the run stopped on an instability: the samples
     /// are those before it, and the peak (if any) is only that of the part
     /// recorded.
@@ -304,6 +308,23 @@ fn impact<S: Space, L: ContactLaw<S>>(
         &empty
     };
     let mut sim = Simulation::with_history(particles, law, bed.domain.clone(), cfg, history)?;
+    if let Some(eps) = spec.active_region {
+        // Moving from the start: the intruder and the grains within two
+        // grain diameters of its surface at launch (its first contacts,
+        // which a wake would otherwise reach only after the impact).
+        let reach = big_r + 2.0 * d_mean + spec.intruder.gap * d_mean;
+        let p = sim.particles();
+        let moving: Vec<u32> = p
+            .positions()
+            .iter()
+            .zip(p.ids())
+            .filter(|(x, _)| S::norm_squared(&(**x - x0)) < reach * reach)
+            .map(|(_, &k)| k)
+            .collect();
+        let tolerance = eps * mean_contact_force(&sim);
+        sim.set_active_region(dem_core::ActiveRegion::new(tolerance)?, &moving)?;
+    }
+    let mut moving_steps = 0u64;
     let d = spec.intruder.diameter;
     let cap = spec.stop.cap_factor * (d / v0).min((d / g).sqrt());
     let expected_contact = (spec.intruder.gap * d_mean + d_mean) / v0;
@@ -389,6 +410,7 @@ fn impact<S: Space, L: ContactLaw<S>>(
             }
         }
         peak_overlap = peak_overlap.max(s.stats().max_overlap_ratio);
+        moving_steps += s.moving_count() as u64;
         let x = sample(s);
         samples.push(x);
         let t = x.time;
@@ -479,6 +501,7 @@ fn impact<S: Space, L: ContactLaw<S>>(
         engine: sim.stats(),
         bodies: sim.particles().len(),
         max_overlap: peak_overlap,
+        moving_steps: spec.active_region.map(|_| moving_steps),
         incomplete: None,
         wall_seconds: started.elapsed().as_secs_f64(),
     };
@@ -493,6 +516,17 @@ fn impact<S: Space, L: ContactLaw<S>>(
             diagnostic,
         }),
     }
+}
+
+/// The mean normal contact force over the bed's contacts (the active
+/// region's force scale); 0 with no contacts.
+fn mean_contact_force<S: Space, L: ContactLaw<S>>(sim: &Simulation<S, L>) -> f64 {
+    let contacts = sim.contacts();
+    let total: f64 = contacts
+        .iter()
+        .map(|c| S::dot(&c.force, &c.normal).abs())
+        .sum();
+    total / contacts.len().max(1) as f64
 }
 
 #[cfg(test)]

@@ -116,6 +116,13 @@ pub struct ImpactSpec {
     /// Stop rule.
     #[serde(default)]
     pub stop: StopRule,
+    /// The active region (`dem_core::active`), a speed knob: `Some(ε)`
+    /// freezes every grain until a moving neighbour's force has changed by
+    /// more than `ε f̄_c` (`f̄_c`: the bed's mean normal contact force at
+    /// the start), in (0, 1]; `None`, the default, integrates every grain.
+    /// Its error against the full run is measured in `figures/TRADEOFF.md`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub active_region: Option<f64>,
 }
 
 fn default_max_overlap() -> f64 {
@@ -167,6 +174,7 @@ impl ImpactSpec {
             max_overlap: default_max_overlap(),
             skin: default_skin(),
             stop: StopRule::default(),
+            active_region: None,
         }
     }
 
@@ -235,6 +243,11 @@ impl ImpactSpec {
         }
         if !(self.skin > 0.0 && self.skin <= 2.0) {
             return Err(invalid("skin", self.skin, "in (0, 2]"));
+        }
+        if let Some(eps) = self.active_region
+            && !(eps > 0.0 && eps <= 1.0)
+        {
+            return Err(invalid("active_region", eps, "in (0, 1], or absent"));
         }
         let s = &self.stop;
         if !(s.relax_fraction > 0.0 && s.relax_fraction < 1.0) {

@@ -324,6 +324,45 @@ pub fn studies(scale: Scale) -> Result<Vec<Study>, String> {
         fitted: true,
     });
 
+    // D/d in 3D beyond the 20,000-sphere bed: D = 10 d and 20 d on the
+    // 100,000-sphere bed (tiled 2 × 2 from a 25,000-sphere parent; quick:
+    // the 1,500-sphere tiled bed, D = 4 d), the present law, three
+    // positions. With D = 5 d and 10 d of Fig. 4c/d, D/d spans 4×, and
+    // D = 10 d on both beds shows what the bed changes.
+    let bed100 = crate::beds::spec("3d100k:tiled", q)?;
+    let mut ssize = Vec::new();
+    let big: &[f64] = if q { &[4.0] } else { &[10.0, 20.0] };
+    for &d in big {
+        let mut scenes = Vec::new();
+        for v in scale.speeds_3d() {
+            let mut s = ImpactSpec::paper_fig3a(bed100.grains, v);
+            s.bed = bed100.clone();
+            s.intruder.diameter = d;
+            s.intruder.density = 4.0 * bed100.density;
+            s.intruder.speed = v * s.vb();
+            for p in positions_3d(q) {
+                let mut s = s.clone();
+                s.intruder.lateral = p;
+                scenes.push(s);
+            }
+        }
+        ssize.push(Series {
+            label: format!("3D, D = {d} d, {} spheres (tiled)", bed100.grains),
+            scenes,
+        });
+    }
+    out.push(Study {
+        name: "size3d",
+        claim: "the 3D exponents do not depend on D/d (D = 10 d and 20 d on the 100,000-sphere bed; 5 d and 10 d on the 20,000-sphere bed in Fig. 4c/d)",
+        series: ssize,
+        figures: vec![
+            fig("size3d_force", "3D Hertz, μ = 0.5, on the 100,000-sphere bed: D = 10 d and 20 d", Plot::Force),
+            fig("size3d_time", "3D Hertz, μ = 0.5, on the 100,000-sphere bed: D = 10 d and 20 d", Plot::Time),
+        ],
+        traces: false,
+        fitted: true,
+    });
+
     // The 3D exponent map: the F_max exponent against the bed's prestress
     // ρ_g g d/E* (g from 0.01 to 10: 1e-6 … 1e-3) under the present law,
     // and at g = 1 under the two other damping forms. 5,000-sphere beds
@@ -457,8 +496,8 @@ pub fn studies(scale: Scale) -> Result<Vec<Study>, String> {
     // Run order: the paper's main figure first, then the traces and the 3D
     // set, then the rest (a long full run that is stopped early has the
     // most telling studies done).
-    const ORDER: [&str; 7] = [
-        "fig3ab", "traces", "fig4cd", "fig4ab", "fig3cd", "map3d", "boundary",
+    const ORDER: [&str; 8] = [
+        "fig3ab", "traces", "fig4cd", "fig4ab", "fig3cd", "map3d", "boundary", "size3d",
     ];
     out.sort_by_key(|s| {
         ORDER
