@@ -150,6 +150,51 @@ pub fn chart(figure: &Figure, study: &Study, results: &Results, fits: &[SeriesFi
                 c.curves.push(model);
             }
         }
+        Plot::ForceSi | Plot::TimeSi => {
+            let force = figure.plot == Plot::ForceSi;
+            c.x_label = "v0 (m/s)".into();
+            c.y_label = if force { "F_max (N)" } else { "t_max (s)" }.into();
+            c.log_x = true;
+            c.log_y = true;
+            if !force {
+                c.legend = Corner::LowerLeft;
+            }
+            let mut through = None;
+            for (f, series) in fits.iter().zip(&study.series) {
+                let Some(scene) = series.scenes.first() else {
+                    continue;
+                };
+                let g = scene.groups();
+                let unit = if force { g.force_unit } else { g.time_unit };
+                let mut k = curve(
+                    &f.series,
+                    f.points.iter().map(|p| {
+                        let (m, sd) = if force {
+                            (p.force_mean, p.force_sd)
+                        } else {
+                            (p.time_mean, p.time_sd)
+                        };
+                        (p.speed_ratio * g.vb, m * unit, sd * unit)
+                    }),
+                );
+                if force {
+                    k.plateau = f.points.first().map(|p| p.weight * unit);
+                }
+                if through.is_none() {
+                    through = f.points.iter().rev().find(|p| !p.plateau).map(|p| {
+                        let y = if force { p.force_mean } else { p.time_mean };
+                        (p.speed_ratio * g.vb, y * unit)
+                    });
+                }
+                c.curves.push(k);
+            }
+            c.slopes.push(Slope {
+                label: if force { "paper: 4/3" } else { "paper: −2/3" }.into(),
+                slope: if force { 4.0 / 3.0 } else { -2.0 / 3.0 },
+                through: through.unwrap_or((1.0, 1.0)),
+                colour: 0,
+            });
+        }
         Plot::Time => {
             c.x_label = "v0 / v_b".into();
             c.y_label = "t_max v_b / D".into();

@@ -25,6 +25,10 @@ pub enum Plot {
     ExponentMap,
     /// `F_max/unit` against the bed's width over `D`, one curve per speed.
     Boundary,
+    /// `F_max` (SI: N) against `v0` (m/s), each series' `M g` dotted.
+    ForceSi,
+    /// `t_max` (s) against `v0` (m/s).
+    TimeSi,
 }
 
 /// A figure: its file name, title and what it shows.
@@ -383,6 +387,18 @@ pub fn studies(scale: Scale) -> Result<Vec<Study>, String> {
         b.gravity = g;
         map_beds.push((format!("constant-rate, g = {g}"), b));
     }
+    if !q {
+        // Prestress 1e-7 (g = 0.001): settled directly, a 5,000-sphere bed
+        // would take about three million steps (45 minutes); this one is
+        // tiled 2 × 2 from a 1,250-sphere parent (`protocol.tile`, 4× fewer
+        // bodies per step). A tiled bed is another packing: on the 20,000-
+        // sphere bed tiling moved F_max by −17 % at v0/v_b = 0.1
+        // (BENCHMARKS.md), so this point is marked as tiled.
+        let mut b = base_map.clone();
+        b.gravity = 0.001;
+        b.protocol.tile = 2;
+        map_beds.insert(0, ("constant-rate, g = 0.001 (tiled 2 × 2)".into(), b));
+    }
     let mut hv = base_map.clone();
     hv.law.damping = contact_laws::DampingForm::HertzViscous;
     map_beds.push(("LAMMPS-Hertz (same γ_n), g = 1".into(), hv));
@@ -493,11 +509,13 @@ pub fn studies(scale: Scale) -> Result<Vec<Study>, String> {
         traces: true,
         fitted: false,
     });
+    out.push(super::virtual_lab::study(q)?);
+
     // Run order: the paper's main figure first, then the traces and the 3D
     // set, then the rest (a long full run that is stopped early has the
     // most telling studies done).
-    const ORDER: [&str; 8] = [
-        "fig3ab", "traces", "fig4cd", "fig4ab", "fig3cd", "map3d", "boundary", "size3d",
+    const ORDER: [&str; 9] = [
+        "fig3ab", "traces", "fig4cd", "fig4ab", "fig3cd", "map3d", "boundary", "size3d", "virtual",
     ];
     out.sort_by_key(|s| {
         ORDER

@@ -22,6 +22,7 @@ mod photoelastic;
 pub(crate) mod plot;
 mod report;
 mod runs;
+mod virtual_lab;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;

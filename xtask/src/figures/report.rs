@@ -225,7 +225,7 @@ pub fn write(
     }
     let _ = writeln!(
         s,
-        "\n## Not in this set\n\nFrom the figure list of the design notes, not drawn yet: the virtual experiment in SI units. The 3D exponent map covers prestress 1e-6 … 1e-3 (not 1e-7: a bed at g = 1e-3 settles in about a million steps) and the damping forms on 5,000-sphere beds at D = 5 d, not D/d. Fig. 4c/d varies D/d by 2× (5 and 10 on the 20,000-sphere bed), not the 5× asked: larger D needs the 100,000-sphere bed, whose impacts cost minutes each.\n"
+        "\n## Not in this set\n\nThe 3D exponent map covers prestress 1e-6 … 1e-3 (not 1e-7: a 5,000-sphere bed at g = 1e-3 settles in about three million steps) and the damping forms on 5,000-sphere beds at D = 5 d; D/d is the `size3d` study (D = 10 d and 20 d on the 100,000-sphere bed, tiled 2 × 2) beside Fig. 4c/d (5 d and 10 d on the 20,000-sphere bed): 4× in all, not the 5× asked.\n"
     );
     for e in extra {
         let _ = writeln!(
