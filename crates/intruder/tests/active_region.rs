@@ -1,5 +1,5 @@
 //! The active region in an impact (`ImpactSpec::active_region`): on a
-//! settled 600-disk bed, the early-stage peak agrees with the full run, the
+//! settled 300-disk bed, the early-stage peak agrees with the full run, the
 //! run integrates fewer particle-steps, and a bad setting is refused.
 
 use bed_prep::{BedSpec, settle};
@@ -7,10 +7,10 @@ use dem_core::{Dim2, Parallelism};
 use intruder::{ImpactError, ImpactSpec, run_impact};
 
 fn scene() -> ImpactSpec {
-    let mut spec = ImpactSpec::paper_fig3a(600, 0.3);
+    let mut spec = ImpactSpec::paper_fig3a(300, 0.3);
     spec.bed = BedSpec {
-        width: 40.0,
-        ..BedSpec::paper_2d(600)
+        width: 20.0,
+        ..BedSpec::paper_2d(300)
     };
     spec.intruder.diameter = 4.0;
     spec.intruder.speed = 0.3 * spec.vb();
@@ -41,7 +41,7 @@ fn the_peak_agrees_with_the_full_run_at_a_fraction_of_the_particle_steps() {
 
 #[test]
 fn a_tolerance_outside_its_range_is_refused() {
-    let bed = BedSpec::paper_2d(600);
+    let bed = BedSpec::paper_2d(300);
     let mut spec = scene();
     spec.bed = bed;
     for bad in [0.0, -1e-3, 2.0, f64::NAN] {

@@ -225,7 +225,7 @@ pub fn write(
     }
     let _ = writeln!(
         s,
-        "\n## Not in this set\n\nThe 3D exponent map covers prestress 1e-6 … 1e-3 (not 1e-7: a 5,000-sphere bed at g = 1e-3 settles in about three million steps) and the damping forms on 5,000-sphere beds at D = 5 d; D/d is the `size3d` study (D = 10 d and 20 d on the 100,000-sphere bed, tiled 2 × 2) beside Fig. 4c/d (5 d and 10 d on the 20,000-sphere bed): 4× in all, not the 5× asked.\n"
+        "\n## Not in this set\n\nThe 3D exponent map covers prestress 1e-7 … 1e-3 and the damping forms on 5,000-sphere beds at D = 5 d; its 1e-7 point is on a bed tiled 2 × 2 (a direct one at g = 1e-3 takes about three million steps), and the committed map (`figures/history-fix/map3d.png`) was drawn before that point was declared; D/d is the `size3d` study (D = 10 d and 20 d on the 100,000-sphere bed, tiled 2 × 2) beside Fig. 4c/d (5 d and 10 d on the 20,000-sphere bed): 4× in all, not the 5× asked.\n"
     );
     for e in extra {
         let _ = writeln!(

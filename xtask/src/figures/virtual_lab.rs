@@ -14,7 +14,9 @@
 //! restitution e = 0.5 to two small grains meeting at 1 m/s (the lab's
 //! impact speeds); 10,000 grains, periodic sides, as the other 2D beds (a
 //! bed 114 small diameters wide: 3.4 D for the largest intruder, where the
-//! lab's walls lie further out); three lateral positions per speed.
+//! lab's walls lie further out; the hard grains' bed tiled 4× from a
+//! 2,500-grain parent, to settle in minutes); three lateral positions per
+//! speed.
 
 use bed_prep::BedSpec;
 use contact_laws::{Dim2, LawSpec, Space};
@@ -87,6 +89,13 @@ fn bed(m: &Material, quick: bool) -> Result<BedSpec, String> {
     s.density = sigma;
     s.law = law;
     s.gravity = GRAVITY;
+    // The hard grains' prestress ρ_g g d/E* = 1.3e-7 (soft: 2.2e-5) makes
+    // their bed ~13× as many steps to settle as the soft one (~50 minutes
+    // on two cores): it is tiled from 4 copies of a 2,500-grain parent
+    // (`protocol.tile`), 4× fewer bodies per step.
+    if m.name == "hard" && !quick {
+        s.protocol.tile = 4;
+    }
     Ok(s)
 }
 
