@@ -112,7 +112,17 @@ fn speeds(quick: bool) -> Vec<f64> {
 pub fn study(quick: bool) -> Result<Study, String> {
     let mut series = Vec::new();
     let positions: &[f64] = if quick { &[0.5] } else { &[0.3, 0.5, 0.7] };
-    let materials: &[Material] = if quick { &MATERIALS[..1] } else { &MATERIALS };
+    // The hard grains are declared but not in the default set: their bed
+    // (prestress 1.3e-7) and their slow impacts (v0/v_b down to 5e-4) were
+    // more than the session that added this study could run beside its
+    // other work; `GRANIMPACT_VIRTUAL_HARD=1` brings them in.
+    let materials: &[Material] = if quick {
+        &MATERIALS[..1]
+    } else if std::env::var_os("GRANIMPACT_VIRTUAL_HARD").is_some() {
+        &MATERIALS
+    } else {
+        &MATERIALS[..2]
+    };
     let intruders: &[(f64, f64)] = if quick { &INTRUDERS[..1] } else { &INTRUDERS };
     for m in materials {
         let b = bed(m, quick)?;
