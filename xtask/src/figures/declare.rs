@@ -158,6 +158,25 @@ fn positions_3d(quick: bool) -> Vec<Vec<f64>> {
     }
 }
 
+/// A 3D speed sweep on `bed`: intruder of diameter `d` and density
+/// `4 ρ_g`, every speed at every position of [`positions_3d`].
+fn scenes_3d(bed: &BedSpec, d: f64, scale: Scale) -> Vec<ImpactSpec> {
+    let mut scenes = Vec::new();
+    for v in scale.speeds_3d() {
+        let mut s = ImpactSpec::paper_fig3a(bed.grains, v);
+        s.bed = bed.clone();
+        s.intruder.diameter = d;
+        s.intruder.density = 4.0 * bed.density;
+        s.intruder.speed = v * s.vb();
+        for p in positions_3d(scale.quick) {
+            let mut s = s.clone();
+            s.intruder.lateral = p;
+            scenes.push(s);
+        }
+    }
+    scenes
+}
+
 fn fig(id: &'static str, title: &str, plot: Plot) -> Figure {
     Figure {
         id,
@@ -290,19 +309,7 @@ pub fn studies(scale: Scale) -> Result<Vec<Study>, String> {
     };
     for &(d, hm) in sizes {
         let bed = if hm { &mindlin } else { &bed3 };
-        let mut scenes = Vec::new();
-        for v in scale.speeds_3d() {
-            let mut s = ImpactSpec::paper_fig3a(bed.grains, v);
-            s.bed = bed.clone();
-            s.intruder.diameter = d;
-            s.intruder.density = 4.0 * bed.density;
-            s.intruder.speed = v * s.vb();
-            for p in positions_3d(q) {
-                let mut s = s.clone();
-                s.intruder.lateral = p;
-                scenes.push(s);
-            }
-        }
+        let scenes = scenes_3d(bed, d, scale);
         s4cd.push(Series {
             label: format!(
                 "3D, D = {d} d, {}",
@@ -337,19 +344,7 @@ pub fn studies(scale: Scale) -> Result<Vec<Study>, String> {
     let mut ssize = Vec::new();
     let big: &[f64] = if q { &[4.0] } else { &[10.0, 20.0] };
     for &d in big {
-        let mut scenes = Vec::new();
-        for v in scale.speeds_3d() {
-            let mut s = ImpactSpec::paper_fig3a(bed100.grains, v);
-            s.bed = bed100.clone();
-            s.intruder.diameter = d;
-            s.intruder.density = 4.0 * bed100.density;
-            s.intruder.speed = v * s.vb();
-            for p in positions_3d(q) {
-                let mut s = s.clone();
-                s.intruder.lateral = p;
-                scenes.push(s);
-            }
-        }
+        let scenes = scenes_3d(&bed100, d, scale);
         ssize.push(Series {
             label: format!("3D, D = {d} d, {} spheres (tiled)", bed100.grains),
             scenes,
@@ -414,19 +409,7 @@ pub fn studies(scale: Scale) -> Result<Vec<Study>, String> {
     };
     map_beds.push(("restitution e = 0.5, g = 1".into(), rest));
     for (label, bed) in map_beds {
-        let mut scenes = Vec::new();
-        for v in scale.speeds_3d() {
-            let mut s = ImpactSpec::paper_fig3a(bed.grains, v);
-            s.bed = bed.clone();
-            s.intruder.diameter = d_map;
-            s.intruder.density = 4.0 * bed.density;
-            s.intruder.speed = v * s.vb();
-            for p in positions_3d(q) {
-                let mut s = s.clone();
-                s.intruder.lateral = p;
-                scenes.push(s);
-            }
-        }
+        let scenes = scenes_3d(&bed, d_map, scale);
         smap.push(Series { label, scenes });
     }
     out.push(Study {
