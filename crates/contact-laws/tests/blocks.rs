@@ -12,6 +12,8 @@
 use contact_laws::*;
 use proptest::prelude::*;
 
+mod common;
+
 const REL: f64 = 1e-12;
 
 fn vec3() -> impl Strategy<Value = Vec3> {
@@ -125,8 +127,10 @@ proptest! {
         let (mut h1, mut h2) = (Default::default(), Default::default());
         let f = pair_forces::<Dim3, _>(&law, &p, 1e-3, &mut h1).unwrap();
         let g = pair_forces::<Dim3, _>(&law, &swapped(&p), 1e-3, &mut h2).unwrap();
-        let scale = (f.force.norm() * (p.radii[0] + p.radii[1])).max(1e-300);
-        prop_assert!((f.force + g.force).norm() <= REL * scale);
+        // The largest force term sets the rounding (`common::force_scale`).
+        let fs = common::force_scale(&law, &p, 1e-3, &Default::default(), &f.force);
+        let scale = fs * (p.radii[0] + p.radii[1]);
+        prop_assert!((f.force + g.force).norm() <= REL * fs);
         prop_assert!((f.torque_i - g.torque_j).norm() <= REL * scale);
         let l = f.torque_i + f.torque_j + p.separation.cross(&f.force);
         prop_assert!(l.norm() <= REL * scale, "{l:?}");
@@ -134,7 +138,8 @@ proptest! {
         let (mut h1, mut h2) = (Default::default(), Default::default());
         let f = pair_forces::<Dim3, _>(&law, &p, 1e-3, &mut h1).unwrap();
         let g = pair_forces::<Dim3, _>(&law, &swapped(&p), 1e-3, &mut h2).unwrap();
-        prop_assert!((f.force + g.force).norm() <= REL * f.force.norm().max(1e-300));
+        let fs = common::force_scale(&law, &p, 1e-3, &Default::default(), &f.force);
+        prop_assert!((f.force + g.force).norm() <= REL * fs);
     }
 
     #[test]

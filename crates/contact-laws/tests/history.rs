@@ -7,6 +7,8 @@
 use contact_laws::*;
 use proptest::prelude::*;
 
+mod common;
+
 const REL: f64 = 1e-12;
 
 fn vec3() -> impl Strategy<Value = Vec3> {
@@ -62,7 +64,9 @@ proptest! {
         let (mut a, mut b) = (h, h.reversed());
         let f = pair_forces::<Dim3, _>(&law, &p, 1e-4, &mut a).unwrap();
         let g = pair_forces::<Dim3, _>(&law, &q, 1e-4, &mut b).unwrap();
-        let scale = f.force.norm().max(1e-300);
+        // Held to the largest force term, not the net (a dashpot can nearly
+        // cancel the spring: see `common::force_scale`).
+        let scale = common::force_scale(&law, &p, 1e-4, &h, &f.force);
         prop_assert!((f.force + g.force).norm() <= REL * scale, "{:?} {:?}", f.force, g.force);
         prop_assert!((f.torque_i - g.torque_j).norm() <= REL * scale * (ri + rj));
         let r = a.reversed();

@@ -3,11 +3,15 @@
 //! Tolerances: force laws are compared with their closed forms (written with
 //! `powf`) to 1e-12 relative — a few ulps of a handful of operations; vector
 //! identities (third law, symmetries) hold to 1e-12 of the force scale since
-//! they mix O(10) rounded products.
+//! they mix O(10) rounded products. The force scale is the largest force
+//! term, not the net force, which a dashpot can nearly cancel
+//! (`common::force_scale`).
 
 use contact_laws::*;
 use nalgebra::{Matrix3, Rotation2, Rotation3};
 use proptest::prelude::*;
+
+mod common;
 
 const REL: f64 = 1e-12;
 
@@ -171,8 +175,9 @@ proptest! {
         let f = pair_forces::<Dim3, _>(&law, &p, 1e-3, &mut h).unwrap();
         // Angular momentum about any point: τ_i + τ_j + (x_i − x_j) × F_i = 0.
         let l = f.torque_i + f.torque_j + p.separation.cross(&f.force);
-        let scale = f.force.norm() * (p.radii[0] + p.radii[1]);
-        prop_assert!(l.norm() <= REL * scale.max(1e-300), "{l:?}");
+        let fs = common::force_scale(&law, &p, 1e-3, &TangentialSpring::default(), &f.force);
+        let scale = fs * (p.radii[0] + p.radii[1]);
+        prop_assert!(l.norm() <= REL * scale, "{l:?}");
         // Swapping the roles gives the opposite force and the same torques.
         let q = PairState {
             separation: -p.separation,
@@ -184,8 +189,8 @@ proptest! {
         };
         let mut h2 = TangentialSpring::default();
         let g = pair_forces::<Dim3, _>(&law, &q, 1e-3, &mut h2).unwrap();
-        prop_assert!((g.force + f.force).norm() <= REL * f.force.norm().max(1e-300));
-        prop_assert!((g.torque_i - f.torque_j).norm() <= REL * scale.max(1e-300));
+        prop_assert!((g.force + f.force).norm() <= REL * fs);
+        prop_assert!((g.torque_i - f.torque_j).norm() <= REL * scale);
     }
 
     #[test]
@@ -194,8 +199,8 @@ proptest! {
         let mut h = TangentialSpring::default();
         let f = pair_forces::<Dim2, _>(&law, &p, 1e-3, &mut h).unwrap();
         let l = f.torque_i + f.torque_j + Dim2::moment(&p.separation, &f.force);
-        let scale = f.force.norm() * (p.radii[0] + p.radii[1]);
-        prop_assert!(l.abs() <= REL * scale.max(1e-300));
+        let fs = common::force_scale(&law, &p, 1e-3, &TangentialSpring::default(), &f.force);
+        prop_assert!(l.abs() <= REL * fs * (p.radii[0] + p.radii[1]));
     }
 
     #[test]
@@ -217,15 +222,25 @@ proptest! {
             effective_mass: p.effective_mass,
             kinds: p.kinds,
         };
-        let mut h1 = TangentialSpring { displacement: xi_dir * 1e-3 };
+        let h0 = TangentialSpring { displacement: xi_dir * 1e-3 };
+        let mut h1 = h0;
         let mut h2 = TangentialSpring { displacement: m * xi_dir * 1e-3 };
         let f = pair_forces::<Dim3, _>(&law, &p, 1e-3, &mut h1).unwrap();
         let g = pair_forces::<Dim3, _>(&law, &q, 1e-3, &mut h2).unwrap();
-        let scale = f.force.norm().max(1e-300);
-        prop_assert!((m * f.force - g.force).norm() <= 1e-11 * scale, "{:?} vs {:?}", m * f.force, g.force);
-        let tscale = scale * (p.radii[0] + p.radii[1]);
-        prop_assert!((m * f.torque_i * det - g.torque_i).norm() <= 1e-11 * tscale);
-        prop_assert!((m * h1.displacement - h2.displacement).norm() <= 1e-11 * h1.displacement.norm().max(1e-300));
+        // Tolerances. The moved separation is rounded to ε|x| (|x| up to
+        // ~17 here), which the overlap δ = r_i + r_j − |x_i − x_j| carries
+        // as a relative error of ε|x|/δ: hence the factor 1 + |x|/δ. The
+        // scale is the largest force term (`common::force_scale`); a
+        // sliding spring is set by the capped (net) normal force, so it
+        // inherits that force's cancellation: the factor scale/|F|.
+        let overlap = p.radii[0] + p.radii[1] - p.separation.norm();
+        let amplify = 1.0 + (m * xi + shift).norm().max(xi.norm()) / overlap;
+        let fs = common::force_scale(&law, &p, 1e-3, &h0, &f.force);
+        prop_assert!((m * f.force - g.force).norm() <= 1e-11 * amplify * fs, "{:?} vs {:?}", m * f.force, g.force);
+        let tscale = fs * (p.radii[0] + p.radii[1]);
+        prop_assert!((m * f.torque_i * det - g.torque_i).norm() <= 1e-11 * amplify * tscale);
+        let cancel = fs / f.force.norm().max(1e-300);
+        prop_assert!((m * h1.displacement - h2.displacement).norm() <= 1e-11 * amplify * cancel * h1.displacement.norm().max(1e-300));
     }
 
     #[test]
@@ -246,7 +261,7 @@ proptest! {
         let mut h2 = TangentialSpring::default();
         let f = pair_forces::<Dim2, _>(&law, &p, 1e-3, &mut h1).unwrap();
         let g = pair_forces::<Dim2, _>(&law, &q, 1e-3, &mut h2).unwrap();
-        let scale = f.force.norm().max(1e-300);
+        let scale = common::force_scale(&law, &p, 1e-3, &TangentialSpring::default(), &f.force);
         prop_assert!((m * f.force - g.force).norm() <= 1e-11 * scale);
         prop_assert!((f.torque_i * det - g.torque_i).abs() <= 1e-11 * scale * (p.radii[0] + p.radii[1]));
     }
