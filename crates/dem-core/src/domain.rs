@@ -153,18 +153,25 @@ impl<S: Space> Domain<S> {
         (0..S::DIM).any(|k| self.is_periodic(k))
     }
 
+    /// The periods, for the minimum image.
+    pub(crate) fn periods(&self) -> Periods {
+        let mut p = Periods {
+            length: [0.0; 3],
+            active: [false; 3],
+        };
+        for k in 0..S::DIM {
+            if let Some((lo, hi)) = self.periodic[k] {
+                p.length[k] = hi - lo;
+                p.active[k] = true;
+            }
+        }
+        p
+    }
+
     /// Minimum-image separation `a − b`.
     #[inline(always)]
     pub fn separation(&self, a: &S::Vector, b: &S::Vector) -> S::Vector {
-        let mut d = *a - *b;
-        for k in 0..S::DIM {
-            if let Some((lo, hi)) = self.periodic[k] {
-                let l = hi - lo;
-                let x = S::component(&d, k);
-                S::set_component(&mut d, k, x - l * (x / l).round());
-            }
-        }
-        d
+        self.periods().image_any::<S>(*a - *b)
     }
 
     /// Maps `x` into the periodic intervals.
@@ -179,5 +186,48 @@ impl<S: Space> Domain<S> {
                 S::set_component(x, k, v);
             }
         }
+    }
+}
+
+/// The minimum image: the one place that knows how a separation wraps
+/// across the periodic axes.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub(crate) struct Periods {
+    pub length: [f64; 3],
+    pub active: [bool; 3],
+}
+
+impl Periods {
+    /// Minimum image of a separation within one and a half periods along
+    /// each periodic axis (the case of bodies wrapped at the last rebuild
+    /// and moved less than the skin since): two compares per axis instead
+    /// of a division and a `round`.
+    #[inline(always)]
+    pub fn image<S: Space>(&self, mut d: S::Vector) -> S::Vector {
+        for k in 0..S::DIM {
+            if self.active[k] {
+                let l = self.length[k];
+                let x = S::component(&d, k);
+                if x > 0.5 * l {
+                    S::set_component(&mut d, k, x - l);
+                } else if x < -0.5 * l {
+                    S::set_component(&mut d, k, x + l);
+                }
+            }
+        }
+        d
+    }
+
+    /// Minimum image of any separation: \(d_k - L_k\,\mathrm{round}(d_k / L_k)\).
+    #[inline(always)]
+    pub fn image_any<S: Space>(&self, mut d: S::Vector) -> S::Vector {
+        for k in 0..S::DIM {
+            if self.active[k] {
+                let l = self.length[k];
+                let x = S::component(&d, k);
+                S::set_component(&mut d, k, x - l * (x / l).round());
+            }
+        }
+        d
     }
 }

@@ -14,33 +14,9 @@ use contact_laws::{
 use rayon::prelude::*;
 
 use crate::active::FROZEN;
-use crate::domain::Wall;
+use crate::colour::{Window, windows};
+use crate::domain::{Periods, Wall};
 use crate::neighbor::NeighborList;
-
-/// Minimum-image data for the hot loop.
-#[derive(Copy, Clone, Debug)]
-pub(crate) struct Periods {
-    pub length: [f64; 3],
-    pub active: [bool; 3],
-}
-
-impl Periods {
-    #[inline(always)]
-    fn image<S: Space>(&self, mut d: S::Vector) -> S::Vector {
-        for k in 0..S::DIM {
-            if self.active[k] {
-                let l = self.length[k];
-                let x = S::component(&d, k);
-                if x > 0.5 * l {
-                    S::set_component(&mut d, k, x - l);
-                } else if x < -0.5 * l {
-                    S::set_component(&mut d, k, x + l);
-                }
-            }
-        }
-        d
-    }
-}
 
 /// Largest overlap relative to the smaller diameter in a pass.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -78,107 +54,6 @@ pub(crate) struct State<'a, S: Space> {
     /// `ACTIVE` pass; see [`crate::active`]).
     pub mobility: &'a [u8],
     pub disturbed: &'a [u8],
-}
-
-/// The part of an accumulator array one slab may add into: its own
-/// particles and those of the adjacent slabs (`main`, contiguous), plus the
-/// slab across the periodic wrap when there is one (`extra`). Windows of the
-/// slabs of one colour are disjoint, so they are handed out as plain `&mut`
-/// slices and the parallel force pass needs no locks and no `unsafe`.
-struct Window<'a, T> {
-    main_start: usize,
-    main: &'a mut [T],
-    extra_start: usize,
-    extra: &'a mut [T],
-}
-
-impl<'a, T: Copy + core::ops::AddAssign> Window<'a, T> {
-    /// All of `v`.
-    fn whole(v: &'a mut [T]) -> Self {
-        Self {
-            main_start: 0,
-            main: v,
-            extra_start: 0,
-            extra: &mut [],
-        }
-    }
-
-    /// `v[i] += x` (panics if `i` is outside the window: a broken colouring
-    /// can never race, only stop).
-    #[inline(always)]
-    fn add(&mut self, i: usize, x: T) {
-        let k = i.wrapping_sub(self.main_start);
-        if k < self.main.len() {
-            self.main[k] += x;
-        } else {
-            self.extra[i - self.extra_start] += x;
-        }
-    }
-}
-
-/// Splits `v` into the windows of the slabs `colour, colour + 3, …`, in
-/// order; `bounds` are the slab boundaries, `cyclic` whether the first and
-/// last slab are neighbours. An empty `v` (no spin) gives empty windows.
-fn windows<'a, T>(
-    v: &'a mut [T],
-    bounds: &[u32],
-    colour: usize,
-    cyclic: bool,
-) -> Vec<Window<'a, T>> {
-    let slabs = bounds.len() - 1;
-    let at = |s: usize| bounds[s] as usize;
-    let members: Vec<usize> = (colour..slabs).step_by(3).collect();
-    if v.is_empty() {
-        return members
-            .iter()
-            .map(|_| Window {
-                main_start: 0,
-                main: &mut [],
-                extra_start: 0,
-                extra: &mut [],
-            })
-            .collect();
-    }
-    let mut rest = v;
-    let mut rest_start = 0;
-    // The wrapped slab of the first or the last window, split off first.
-    let mut head: &mut [T] = &mut [];
-    let mut tail: &mut [T] = &mut [];
-    if cyclic && slabs >= 3 {
-        if members.first() == Some(&0) {
-            let (r, t) = rest.split_at_mut(at(slabs - 1));
-            (rest, tail) = (r, t);
-        }
-        if members.last() == Some(&(slabs - 1)) {
-            let (h, r) = rest.split_at_mut(at(1));
-            (head, rest) = (h, r);
-            rest_start = at(1);
-        }
-    }
-    let mut out = Vec::with_capacity(members.len());
-    for &s in &members {
-        let lo = at(s.saturating_sub(1));
-        let hi = at((s + 2).min(slabs));
-        let hi = hi.min(rest_start + rest.len());
-        let (_, r) = std::mem::take(&mut rest).split_at_mut(lo - rest_start);
-        let (main, r) = r.split_at_mut(hi - lo);
-        rest = r;
-        rest_start = hi;
-        let (extra_start, extra) = if cyclic && slabs >= 3 && s == 0 {
-            (at(slabs - 1), std::mem::take(&mut tail))
-        } else if cyclic && slabs >= 3 && s == slabs - 1 {
-            (0, std::mem::take(&mut head))
-        } else {
-            (0, &mut [][..])
-        };
-        out.push(Window {
-            main_start: lo,
-            main,
-            extra_start,
-            extra,
-        });
-    }
-    out
 }
 
 /// The history of the owners `owners`, with the index of their first pair

@@ -1,6 +1,23 @@
 //! A discrete-element (DEM) engine for granular media, written once for 2D
 //! (disks) and 3D (spheres) through the [`Space`] trait.
 //!
+//! The modules follow the stages of a step ([`Simulation::step`]):
+//!
+//! | stage | module |
+//! |---|---|
+//! | opening half kick and drift, closing half kick (velocity Verlet) | [`integrator`] |
+//! | drive hook: driven bodies, moving walls ([`Drive`]) | `simulation::hook` |
+//! | neighbour list: cell grid, pair search, history carry-over | `neighbor::{grid, search, history}` |
+//! | the slabs and their three colours (the only code that knows them) | `colour` |
+//! | the force pass, owner by owner | `forces` |
+//! | the active region (frozen bodies far from the impact) | [`active`] |
+//! | the step itself, in that order | `simulation::step` |
+//! | energies and contacts, on one touching-pairs iterator | `simulation::diagnostics` |
+//!
+//! The minimum image across periodic axes is written once
+//! (`domain::Periods`). The phase timers ([`PhaseTimes`]) are measured only
+//! with the `phase-timers` feature; without it the step reads no clock.
+//!
 //! - [`Particles`]: struct-of-arrays storage with stable ids, re-sorted
 //!   spatially (by cell) at every neighbour-list rebuild for cache locality;
 //! - neighbour search: linked cells feeding a half Verlet list with a skin,
@@ -35,6 +52,7 @@
 //! ```
 
 pub mod active;
+mod colour;
 pub mod domain;
 pub mod error;
 mod forces;
@@ -55,5 +73,5 @@ pub use history::SavedHistory;
 pub use parallel::Parallelism;
 pub use particles::Particles;
 pub use simulation::{
-    Config, ContactRecord, ParticlesGuard, Partner, PhaseTimes, Simulation, Stats,
+    Config, ContactRecord, Drive, ParticlesGuard, Partner, PhaseTimes, Simulation, Stats,
 };
