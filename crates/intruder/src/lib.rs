@@ -24,5 +24,8 @@ pub mod suggest;
 pub use early::{EarlyEnd, EarlyRule, EarlyStage};
 pub use error::ImpactError;
 pub use extract::{Extraction, Sample, extract};
-pub use run::{ImpactRecord, Snapshots, StopReason, launch_position, run_impact, run_impact_with};
+pub use run::{
+    ImpactRecord, Snapshots, StopReason, launch_position, run_impact, run_impact_owned,
+    run_impact_with,
+};
 pub use scene::{ImpactSpec, IntruderSpec, StopRule};

@@ -135,6 +135,25 @@ pub fn run_impact<S: Space>(
     run_impact_with(spec, bed, parallelism, None)
 }
 
+/// [`run_impact`] on a bed given by value: the run takes the bed's grains
+/// and springs instead of copying them, so a single impact on a freshly
+/// loaded bed holds one bed in memory instead of two. Bitwise the same
+/// record as [`run_impact`].
+pub fn run_impact_owned<S: Space>(
+    spec: &ImpactSpec,
+    mut bed: Bed<S>,
+    parallelism: Parallelism,
+) -> Result<ImpactRecord, ImpactError> {
+    // Checked before the bed is taken apart (the check reads its grains).
+    spec.validate()?;
+    check_bed::<S>(spec, &bed)?;
+    let owned = (
+        std::mem::take(&mut bed.particles),
+        std::mem::take(&mut bed.history),
+    );
+    visit(spec, &bed, Some(owned), parallelism, None)
+}
+
 /// Where and when to write VTK snapshots during a run.
 #[derive(Copy, Clone, Debug)]
 pub struct Snapshots<'a> {
@@ -155,9 +174,22 @@ pub fn run_impact_with<S: Space>(
 ) -> Result<ImpactRecord, ImpactError> {
     spec.validate()?;
     check_bed::<S>(spec, bed)?;
+    visit(spec, bed, None, parallelism, snapshots)
+}
+
+/// Runs the impact under the scene's kind table (checked scene and bed;
+/// `owned`: the bed's grains and springs, lent instead of copied).
+fn visit<S: Space>(
+    spec: &ImpactSpec,
+    bed: &Bed<S>,
+    owned: Option<(dem_core::Particles<S>, dem_core::SavedHistory)>,
+    parallelism: Parallelism,
+    snapshots: Option<Snapshots<'_>>,
+) -> Result<ImpactRecord, ImpactError> {
     let runner = Runner {
         spec,
         bed,
+        owned,
         parallelism,
         snapshots,
     };
@@ -201,6 +233,7 @@ fn check_bed<S: Space>(spec: &ImpactSpec, bed: &Bed<S>) -> Result<(), ImpactErro
 struct Runner<'a, S: Space> {
     spec: &'a ImpactSpec,
     bed: &'a Bed<S>,
+    owned: Option<(dem_core::Particles<S>, dem_core::SavedHistory)>,
     parallelism: Parallelism,
     snapshots: Option<Snapshots<'a>>,
 }
@@ -208,7 +241,14 @@ struct Runner<'a, S: Space> {
 impl<S: Space> LawVisitor<S> for Runner<'_, S> {
     type Output = Result<ImpactRecord, ImpactError>;
     fn visit<L: ContactLaw<S> + Copy + core::fmt::Debug + 'static>(self, law: L) -> Self::Output {
-        impact::<S, L>(self.spec, self.bed, law, self.parallelism, self.snapshots)
+        impact::<S, L>(
+            self.spec,
+            self.bed,
+            self.owned,
+            law,
+            self.parallelism,
+            self.snapshots,
+        )
     }
 }
 
@@ -216,8 +256,15 @@ impl<S: Space> LawVisitor<S> for Runner<'_, S> {
 /// as high as needed to clear every grain under it, plus `gap` mean grain
 /// diameters.
 pub fn launch_position<S: Space>(spec: &ImpactSpec, bed: &Bed<S>) -> S::Vector {
+    launch_above(spec, &bed.particles, &bed.domain)
+}
+
+fn launch_above<S: Space>(
+    spec: &ImpactSpec,
+    particles: &dem_core::Particles<S>,
+    domain: &dem_core::Domain<S>,
+) -> S::Vector {
     let up = S::DIM - 1;
-    let particles = &bed.particles;
     let n = particles.len();
     let d_mean = 2.0 * particles.radii().iter().sum::<f64>() / n.max(1) as f64;
     let big_r = 0.5 * spec.intruder.diameter;
@@ -233,7 +280,7 @@ pub fn launch_position<S: Space>(spec: &ImpactSpec, bed: &Bed<S>) -> S::Vector {
     // within reach horizontally, the centre must clear it by R + r.
     let mut z = big_r;
     for i in 0..n {
-        let mut sep = bed.domain.separation(&particles.positions()[i], &centre);
+        let mut sep = domain.separation(&particles.positions()[i], &centre);
         S::set_component(&mut sep, up, 0.0);
         let rho2 = S::norm_squared(&sep);
         let reach = big_r + particles.radii()[i];
@@ -249,13 +296,19 @@ pub fn launch_position<S: Space>(spec: &ImpactSpec, bed: &Bed<S>) -> S::Vector {
 fn impact<S: Space, L: ContactLaw<S>>(
     spec: &ImpactSpec,
     bed: &Bed<S>,
+    owned: Option<(dem_core::Particles<S>, dem_core::SavedHistory)>,
     law: L,
     parallelism: Parallelism,
     snapshots: Option<Snapshots<'_>>,
 ) -> Result<ImpactRecord, ImpactError> {
     let started = std::time::Instant::now();
     let up = S::DIM - 1;
-    let mut particles = bed.particles.clone();
+    // A bed given by value lends its grains and springs to the run instead
+    // of a copy of them (one bed's memory less at the peak).
+    let (mut particles, mut saved) = match owned {
+        Some((p, h)) => (p, Some(h)),
+        None => (bed.particles.clone(), None),
+    };
     let n = particles.len();
     let radii = particles.radii();
     let d_mean = 2.0 * radii.iter().sum::<f64>() / n as f64;
@@ -266,7 +319,7 @@ fn impact<S: Space, L: ContactLaw<S>>(
         .copied()
         .fold(f64::INFINITY, f64::min);
     let big_r = 0.5 * spec.intruder.diameter;
-    let x0 = launch_position(spec, bed);
+    let x0 = launch_above(spec, &particles, &bed.domain);
     let mass = spec.intruder_mass();
     let v0 = spec.intruder.speed;
     let id = particles.push_kind(
@@ -302,12 +355,15 @@ fn impact<S: Space, L: ContactLaw<S>>(
     // under a law with another history layout (e.g. a frictionless bed
     // under a frictional scene) has none that applies: it starts from zero.
     let empty = dem_core::SavedHistory::default();
-    let history = if bed.history.len == <L::History as contact_laws::HistoryValues>::LEN {
-        &bed.history
+    let bed_history = saved.as_ref().unwrap_or(&bed.history);
+    let history = if bed_history.len == <L::History as contact_laws::HistoryValues>::LEN {
+        bed_history
     } else {
         &empty
     };
     let mut sim = Simulation::with_history(particles, law, bed.domain.clone(), cfg, history)?;
+    // The springs now live in the neighbour list.
+    saved.take();
     if let Some(eps) = spec.active_region {
         // Moving from the start: the intruder and the grains within two
         // grain diameters of its surface at launch (its first contacts,
