@@ -304,7 +304,7 @@ run {steps}
 }
 
 /// The LAMMPS comparison as a Markdown section.
-pub fn compare(quick: bool) -> Result<String, String> {
+pub fn compare(quick: bool, repeats: usize) -> Result<String, String> {
     let found = Command::new("lmp")
         .arg("-h")
         .output()
@@ -317,12 +317,38 @@ pub fn compare(quick: bool) -> Result<String, String> {
     }
     let dir = std::env::temp_dir().join(format!("granimpact-vs-lammps-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
-    let (l, ours, mut s) = run_lammps(quick, &dir)?;
-    let ns_l = l.loop_seconds * 1e9 / (l.atoms as f64 * l.steps as f64);
-    let ns_o = ours.ns_per_particle_step(ours.wall);
+    // Alternating paired repeats: each is our run, then LAMMPS's, on the
+    // same bed; the ratio reported is the median of the per-pair ratios.
+    let mut pairs = Vec::with_capacity(repeats.max(1));
+    for _ in 0..repeats.max(1) {
+        pairs.push(run_lammps(quick, &dir)?);
+    }
+    let ns_of = |l: &LammpsRun, o: &crate::Measurement| {
+        let ns_l = l.loop_seconds * 1e9 / (l.atoms as f64 * l.steps as f64);
+        (ns_l, o.ns_per_particle_step(o.wall))
+    };
+    let ratios: Vec<f64> = pairs
+        .iter()
+        .map(|(l, o, _)| {
+            let (ns_l, ns_o) = ns_of(l, o);
+            ns_l / ns_o
+        })
+        .collect();
+    let listed: Vec<String> = ratios.iter().map(|r| format!("{r:.2}")).collect();
+    // The table shows the median pair.
+    let mut by_ratio: Vec<usize> = (0..ratios.len()).collect();
+    by_ratio.sort_by(|&a, &b| ratios[a].total_cmp(&ratios[b]));
+    let (l, ours, mut s) = pairs.swap_remove(by_ratio[by_ratio.len() / 2]);
+    let (ns_l, ns_o) = ns_of(&l, &ours);
     let (fo, to) = (
         ours.f_max_raw.unwrap_or(f64::NAN),
         ours.t_max_raw.unwrap_or(f64::NAN),
+    );
+    let _ = writeln!(
+        s,
+        "- {} alternating paired repeats (ours, then LAMMPS); per-pair speed ratios {}; the table is the median pair.",
+        listed.len(),
+        listed.join(", ")
     );
     let _ = writeln!(
         s,

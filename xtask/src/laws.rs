@@ -101,7 +101,7 @@ pub fn run(name: &str, threads: usize, quick: bool) -> Result<Measurement, Strin
         .get_or_make::<Dim3>(&spec.bed, par, |_| {})
         .map_err(|e| e.to_string())?;
     spec.bed.law = law(name, &spec.bed)?;
-    let mut m = crate::scenes::time_impact(Scene::Impact3d, &spec, &bed, par, quick)?;
+    let mut m = crate::scenes::time_impact(Scene::Impact3d, &spec, bed, par, quick)?;
     m.scene = format!("(c) under `{name}`");
     m.force_series.clear();
     Ok(m)

@@ -9,7 +9,7 @@
 //! `cargo xtask beds [--quick] [--only NAME,…] [--compare-derived [--only frictionless-2d,frictionless-3d,tiled,history]] [--no-write]`
 //! makes every figure's bed with its cost and metrics (see [`beds`]).
 //!
-//! `cargo xtask bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write]`
+//! `cargo xtask bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--tiled-3d] [--vs-lammps] [--no-scaling] [--no-write]`
 //! runs the standard benchmark scenes, each in a fresh process (so peak
 //! memory is per scene), at each thread count, and prints ns per
 //! particle-step with the split neighbour / pair / kick / drift / other
@@ -66,6 +66,10 @@ pub struct Measurement {
     dt: f64,
     /// Peak resident memory of the process (bytes), if the OS tells.
     peak_rss: Option<u64>,
+    /// Resident memory when the child started, before any bed or body
+    /// (the binary's pages, the runtime): the fixed part of `peak_rss`.
+    #[serde(default)]
+    start_rss: Option<u64>,
     /// Raw peak force on the intruder and its time after first contact.
     f_max_raw: Option<f64>,
     t_max_raw: Option<f64>,
@@ -99,6 +103,7 @@ impl Measurement {
             drift: e.times.drift.as_secs_f64(),
             dt,
             peak_rss: None,
+            start_rss: None,
             f_max_raw: None,
             t_max_raw: None,
             force_series: Vec::new(),
@@ -131,7 +136,7 @@ fn main() -> ExitCode {
             }
         }
         _ => Err(
-            "usage: cargo xtask figures [--quick] [--only fig3a,…] [--out DIR] [--threads N] [--code-version V] | tradeoff [--quick] [--out DIR] [--threads N] [--code-version V] | active [--quick] [--only 2d10k,3d20k,3d100k] [--speeds 0.1,…] [--out DIR] [--threads N] | beds [--quick] [--only …] [--compare-derived] | lammps-laws | bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--vs-lammps] [--no-scaling] [--no-write] [--laws [--repeats R]]".into(),
+            "usage: cargo xtask figures [--quick] [--only fig3a,…] [--out DIR] [--threads N] [--code-version V] | tradeoff [--quick] [--out DIR] [--threads N] [--code-version V] | active [--quick] [--only 2d10k,3d20k,3d100k] [--speeds 0.1,…] [--out DIR] [--threads N] | beds [--quick] [--only …] [--compare-derived] | lammps-laws | bench [--quick] [--threads 1,2] [--scenes a,b,c,d] [--grains-3d N] [--tiled-3d] [--vs-lammps] [--no-scaling] [--no-write] [--laws [--repeats R]]".into(),
         ),
     };
     match result {
@@ -177,6 +182,9 @@ fn parse(args: &[String]) -> Result<Options, String> {
             "--no-write" => o.write = false,
             "--no-scaling" => o.scaling = false,
             "--laws" => o.laws = true,
+            "--tiled-3d" => {
+                let _ = scenes::TILED_3D.set(true);
+            }
             "--repeats" => {
                 let v = it.next().ok_or("`--repeats` needs a number")?;
                 o.repeats = match v.parse::<usize>() {
@@ -234,6 +242,9 @@ fn measure_named(scene: &str, threads: usize, quick: bool) -> Result<Measurement
     cmd.arg("bench-one").arg(scene).arg(threads.to_string());
     if let Some(n) = scenes::GRAINS_3D.get() {
         cmd.arg("--grains-3d").arg(n.to_string());
+    }
+    if scenes::tiled_3d() {
+        cmd.arg("--tiled-3d");
     }
     if quick {
         cmd.arg("--quick");
@@ -294,7 +305,7 @@ fn bench(args: &[String]) -> Result<(), String> {
         report.push_str(&table_rows(&srows));
     }
     if o.vs_lammps {
-        report.push_str(&lammps::compare(o.quick)?);
+        report.push_str(&lammps::compare(o.quick, o.repeats)?);
     }
     println!("{report}");
     if o.write && !o.quick {
@@ -309,6 +320,9 @@ fn bench(args: &[String]) -> Result<(), String> {
         }
         if let Some(n) = scenes::GRAINS_3D.get() {
             key.push_str(&format!(", 3D scenes at {n} grains"));
+        }
+        if scenes::tiled_3d() {
+            key.push_str(" (tiled 3D bed)");
         }
         write_section(Path::new("BENCHMARKS.md"), &key, &report)?;
         eprintln!("bench: BENCHMARKS.md updated");
@@ -507,6 +521,9 @@ fn bench_laws(o: &Options) -> Result<(), String> {
         if let Some(n) = scenes::GRAINS_3D.get() {
             key.push_str(&format!(", 3D scenes at {n} grains"));
         }
+        if scenes::tiled_3d() {
+            key.push_str(" (tiled 3D bed)");
+        }
         write_section(Path::new("BENCHMARKS.md"), &key, &report)?;
         eprintln!("bench: BENCHMARKS.md updated");
     }
@@ -550,7 +567,7 @@ fn table(rows: &[Measurement], o: &Options) -> String {
     );
     let _ = writeln!(
         s,
-        "- Each scene ran in a fresh process. ns/particle-step = wall time of the run / (bodies × steps); the split is the engine's own phase timers (`dem_core::PhaseTimes`: neighbour-list rebuilds, the force pass, the closing kick, the drift), \"other\" is the rest of the run (setup, recording the intruder, stop rule). Peak memory is the process's peak resident set (`VmHWM`, including the loaded bed and its copy) per body.\n"
+        "- Each scene ran in a fresh process. ns/particle-step = wall time of the run / (bodies × steps); the split is the engine's own phase timers (`dem_core::PhaseTimes`: neighbour-list rebuilds, the force pass, the closing kick, the drift), \"other\" is the rest of the run (setup, recording the intruder, stop rule). Peak memory is the process's peak resident set (`VmHWM`, including the loaded bed) per body; \"above start\" subtracts the resident set the child had before it read anything (the binary's pages and the runtime, a fixed ~MB that dominates small scenes).\n"
     );
     if !rows.is_empty() {
         s.push_str(&table_rows(rows));
@@ -563,11 +580,11 @@ fn table_rows(rows: &[Measurement]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "| scene | bodies | steps | threads | ns / particle-step | neighbour | pair | kick | drift | other | 2-thread speed-up | rebuilds | listed pairs / body | peak memory / body |"
+        "| scene | bodies | steps | threads | ns / particle-step | neighbour | pair | kick | drift | other | 2-thread speed-up | rebuilds | listed pairs / body | peak memory / body | above start / body |"
     );
     let _ = writeln!(
         s,
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
     );
     for (k, r) in rows.iter().enumerate() {
         let ns = |x: f64| r.ns_per_particle_step(x);
@@ -586,9 +603,15 @@ fn table_rows(rows: &[Measurement]) -> String {
             .peak_rss
             .map(|b| format!("{:.0} B", b as f64 / r.bodies as f64))
             .unwrap_or_else(|| "n/a".into());
+        let above = match (r.peak_rss, r.start_rss) {
+            (Some(p), Some(s0)) => {
+                format!("{:.0} B", p.saturating_sub(s0) as f64 / r.bodies as f64)
+            }
+            _ => "n/a".into(),
+        };
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {} | {:.2} | {} |",
+            "| {} | {} | {} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {} | {:.2} | {} | {} |",
             r.scene,
             r.bodies,
             r.steps,
@@ -602,7 +625,8 @@ fn table_rows(rows: &[Measurement]) -> String {
             speedup,
             r.rebuilds,
             r.listed_pairs as f64 / r.bodies as f64,
-            mem
+            mem,
+            above
         );
     }
     s
@@ -628,13 +652,19 @@ fn write_section(path: &Path, key: &str, report: &str) -> Result<(), String> {
 
 /// Peak resident set of this process, from `/proc/self/status` (Linux).
 fn peak_rss() -> Option<u64> {
+    proc_status_bytes("VmHWM:")
+}
+
+/// A `/proc/self/status` memory line in bytes (Linux).
+fn proc_status_bytes(key: &str) -> Option<u64> {
     let s = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let line = s.lines().find(|l| l.starts_with(key))?;
     let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kb * 1024)
 }
 
 fn bench_one(args: &[String]) -> Result<(), String> {
+    let start_rss = proc_status_bytes("VmRSS:");
     let name = args.first().ok_or("bench-one needs a scene")?;
     let threads: usize = args
         .get(1)
@@ -648,6 +678,9 @@ fn bench_one(args: &[String]) -> Result<(), String> {
             .ok_or("bad --grains-3d")?;
         let _ = scenes::GRAINS_3D.set(n);
     }
+    if args.iter().any(|a| a == "--tiled-3d") {
+        let _ = scenes::TILED_3D.set(true);
+    }
     let mut m = if let Some(n) = name.strip_prefix("lattice:") {
         scenes::run_lattice(n.parse().map_err(|_| "bad lattice size")?, threads)?
     } else if let Some(n) = name.strip_prefix("lattice-table:") {
@@ -658,6 +691,7 @@ fn bench_one(args: &[String]) -> Result<(), String> {
         Scene::parse(name)?.run(threads, quick)?
     };
     m.peak_rss = peak_rss();
+    m.start_rss = start_rss;
     println!("{}", serde_json::to_string(&m).map_err(|e| e.to_string())?);
     Ok(())
 }

@@ -3,7 +3,7 @@
 use bed_prep::{BedCache, BedError, BedSpec, Progress, settle};
 use contact_laws::{Dim2, Dim3, LawSpec, Space};
 use dem_core::Parallelism;
-use intruder::{ImpactSpec, run_impact};
+use intruder::{ImpactSpec, run_impact_owned};
 
 use crate::Measurement;
 
@@ -123,6 +123,15 @@ fn sizes(quick: bool) -> (usize, usize) {
 /// `--grains-3d N`: another size for the 3D scenes (c) and (d).
 pub static GRAINS_3D: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
 
+/// `--tiled-3d`: the 3D scenes' bed tiled 2 × 2 from a bed a quarter the
+/// size (`protocol.tile`, the paper-scale bed the figures use; cached in
+/// minutes where the direct 100,000-sphere bed takes half an hour).
+pub static TILED_3D: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+
+pub fn tiled_3d() -> bool {
+    TILED_3D.get().copied().unwrap_or(false)
+}
+
 /// The impact scene of (a), (b) or (c), capped at the scene's steps.
 pub fn impact_scene(scene: Scene, quick: bool) -> ImpactSpec {
     let (n2, n3) = sizes(quick);
@@ -136,6 +145,9 @@ pub fn impact_scene(scene: Scene, quick: bool) -> ImpactSpec {
         }
         Scene::Impact3d => {
             spec.bed = BedSpec::paper_3d(n3);
+            if tiled_3d() && !quick && n3.is_multiple_of(4) {
+                spec.bed.protocol.tile = 2;
+            }
             if quick {
                 // Wide enough for the D = 10 intruder (and its neighbour
                 // reach) across the periodic sides; ~8 d deep.
@@ -172,7 +184,7 @@ fn impact<S: Space>(
             .get_or_make::<S>(&a.bed, par, |_| {})
             .map_err(|e| e.to_string())?;
         bed.spec = spec.bed.clone();
-        return time_impact(scene, spec, &bed, par, quick);
+        return time_impact(scene, spec, bed, par, quick);
     }
     if !cache.path(&spec.bed).exists() {
         eprintln!(
@@ -184,18 +196,20 @@ fn impact<S: Space>(
     let (bed, _) = cache
         .get_or_make::<S>(&spec.bed, par, |_| {})
         .map_err(|e| e.to_string())?;
-    time_impact(scene, spec, &bed, par, quick)
+    time_impact(scene, spec, bed, par, quick)
 }
 
 pub fn time_impact<S: Space>(
     scene: Scene,
     spec: &ImpactSpec,
-    bed: &bed_prep::Bed<S>,
+    bed: bed_prep::Bed<S>,
     par: Parallelism,
     quick: bool,
 ) -> Result<Measurement, String> {
+    // The bed by value: the run takes its grains instead of a copy (peak
+    // memory is one bed, not two).
     let start = std::time::Instant::now();
-    let rec = run_impact(spec, bed, par).map_err(|e| e.to_string())?;
+    let rec = run_impact_owned(spec, bed, par).map_err(|e| e.to_string())?;
     let wall = start.elapsed().as_secs_f64();
     let e = rec.engine;
     let threads = match par {
