@@ -154,6 +154,11 @@ impl<S: Space> Bed<S> {
 
     /// Decodes a bed file; `path` only labels errors.
     pub fn from_bytes(bytes: &[u8], path: &Path) -> Result<Self, BedError> {
+        Self::from_payload(Self::payload(bytes, path)?, path)
+    }
+
+    /// The checked payload of a bed file's bytes.
+    fn payload(bytes: &[u8], path: &Path) -> Result<Payload, BedError> {
         if bytes.len() < HEADER {
             return Err(file_error(
                 path,
@@ -190,8 +195,11 @@ impl<S: Space> Bed<S> {
         if crc32(body) != crc {
             return Err(file_error(path, "checksum mismatch: the file is corrupted"));
         }
-        let payload: Payload = postcard::from_bytes(body)
-            .map_err(|e| file_error(path, format!("malformed payload: {e}")))?;
+        postcard::from_bytes(body).map_err(|e| file_error(path, format!("malformed payload: {e}")))
+    }
+
+    /// The bed a payload describes, checked.
+    fn from_payload(payload: Payload, path: &Path) -> Result<Self, BedError> {
         if payload.dimension as usize != S::DIM {
             return Err(file_error(
                 path,
@@ -207,7 +215,8 @@ impl<S: Space> Bed<S> {
         {
             return Err(file_error(path, "inconsistent array lengths"));
         }
-        let mut particles = Particles::<S>::new();
+        // Exact capacity: a bed's arrays are its largest part in memory.
+        let mut particles = Particles::<S>::with_capacity(n);
         for i in 0..n {
             let x = S::from_fn(|k| payload.position[i * S::DIM + k]);
             let v = S::from_fn(|k| payload.velocity[i * S::DIM + k]);
@@ -271,7 +280,11 @@ impl<S: Space> Bed<S> {
     /// Reads a bed file written by [`Bed::save`].
     pub fn load(path: &Path) -> Result<Self, BedError> {
         let bytes = std::fs::read(path).map_err(|e| io_error(path, e))?;
-        Self::from_bytes(&bytes, path)
+        let payload = Self::payload(&bytes, path)?;
+        // The file's bytes go before the grains are built from the payload
+        // (one copy of the bed less at the load's peak).
+        drop(bytes);
+        Self::from_payload(payload, path)
     }
 }
 

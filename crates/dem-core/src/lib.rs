@@ -13,6 +13,7 @@
 //! | the active region (frozen bodies far from the impact) | [`active`] |
 //! | the step itself, in that order | `simulation::step` |
 //! | energies and contacts, on one touching-pairs iterator | `simulation::diagnostics` |
+//! | heap bytes held, by part ([`Memory`]) | `simulation::memory` |
 //!
 //! The minimum image across periodic axes is written once
 //! (`domain::Periods`). The phase timers ([`PhaseTimes`]) are measured only
@@ -73,5 +74,5 @@ pub use history::SavedHistory;
 pub use parallel::Parallelism;
 pub use particles::Particles;
 pub use simulation::{
-    Config, ContactRecord, Drive, ParticlesGuard, Partner, PhaseTimes, Simulation, Stats,
+    Config, ContactRecord, Drive, Memory, ParticlesGuard, Partner, PhaseTimes, Simulation, Stats,
 };

@@ -71,6 +71,38 @@ impl<S: Space> Particles<S> {
         }
     }
 
+    /// No particles, with room for `n` without reallocating (a loaded bed
+    /// is built at its exact size).
+    pub fn with_capacity(n: usize) -> Self {
+        let mut p = Self::new();
+        p.reserve_exact(n);
+        p
+    }
+
+    /// Room for exactly `additional` more particles in every array (as
+    /// [`Vec::reserve_exact`]); e.g. before adding one intruder to a bed
+    /// loaded at exact size, which would otherwise double every array.
+    /// The active region's arrays grow only when it is on.
+    pub fn reserve_exact(&mut self, additional: usize) {
+        self.id.reserve_exact(additional);
+        self.position.reserve_exact(additional);
+        self.velocity.reserve_exact(additional);
+        self.angular_velocity.reserve_exact(additional);
+        self.force.reserve_exact(additional);
+        self.torque.reserve_exact(additional);
+        self.radius.reserve_exact(additional);
+        self.mass.reserve_exact(additional);
+        self.inv_mass.reserve_exact(additional);
+        self.inv_inertia.reserve_exact(additional);
+        self.kind.reserve_exact(additional);
+        self.index.reserve_exact(additional);
+        if !self.mobility.is_empty() {
+            self.mobility.reserve_exact(additional);
+            self.disturbed.reserve_exact(additional);
+            self.rest_force.reserve_exact(additional);
+        }
+    }
+
     /// Adds a grain (radius and mass finite and > 0, finite position and
     /// velocity); returns its stable id. Its moment of inertia is that of a
     /// uniform disk (2D) or sphere (3D).
@@ -125,6 +157,26 @@ impl<S: Space> Particles<S> {
             self.rest_force.push(S::zero());
         }
         Ok(id)
+    }
+
+    /// Heap bytes held by the arrays (their capacities).
+    pub(crate) fn heap_bytes(&self) -> usize {
+        use crate::simulation::bytes;
+        bytes(&self.id)
+            + bytes(&self.position)
+            + bytes(&self.velocity)
+            + bytes(&self.angular_velocity)
+            + bytes(&self.force)
+            + bytes(&self.torque)
+            + bytes(&self.radius)
+            + bytes(&self.mass)
+            + bytes(&self.inv_mass)
+            + bytes(&self.inv_inertia)
+            + bytes(&self.kind)
+            + bytes(&self.index)
+            + bytes(&self.mobility)
+            + bytes(&self.disturbed)
+            + bytes(&self.rest_force)
     }
 
     /// Number of particles.
@@ -222,5 +274,38 @@ impl<S: Space> Particles<S> {
         for (k, &id) in self.id.iter().enumerate() {
             self.index[id as usize] = k as u32;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use contact_laws::{Dim3, Vec3};
+
+    /// A bed built at exact size and one body added after
+    /// `reserve_exact(1)` holds n + 1 bodies' bytes, not the 2n a doubling
+    /// push would leave.
+    #[test]
+    fn exact_capacity_survives_one_more_body() {
+        let per_body = Particles::<Dim3>::with_capacity(1).heap_bytes();
+        assert!(per_body > 0);
+        let n = 1000;
+        let mut p = Particles::<Dim3>::with_capacity(n);
+        for i in 0..n {
+            p.push(Vec3::new(i as f64, 0.0, 0.0), Vec3::zeros(), 0.5, 1.0)
+                .unwrap();
+        }
+        assert!(p.heap_bytes() <= n * per_body);
+        p.reserve_exact(1);
+        p.push(Vec3::new(-5.0, 0.0, 0.0), Vec3::zeros(), 2.0, 10.0)
+            .unwrap();
+        assert!(p.heap_bytes() <= (n + 1) * per_body, "{}", p.heap_bytes());
+        // Without the reservation the push doubles every array.
+        let mut q = Particles::<Dim3>::with_capacity(n);
+        for i in 0..=n {
+            q.push(Vec3::new(i as f64, 0.0, 0.0), Vec3::zeros(), 0.5, 1.0)
+                .unwrap();
+        }
+        assert!(q.heap_bytes() >= 3 * n * per_body / 2);
     }
 }

@@ -322,6 +322,8 @@ fn impact<S: Space, L: ContactLaw<S>>(
     let x0 = launch_above(spec, &particles, &bed.domain);
     let mass = spec.intruder_mass();
     let v0 = spec.intruder.speed;
+    // One more body without doubling the bed's exactly sized arrays.
+    particles.reserve_exact(1);
     let id = particles.push_kind(
         x0,
         S::from_fn(|k| if k == up { -v0 } else { 0.0 }),
@@ -465,7 +467,7 @@ fn impact<S: Space, L: ContactLaw<S>>(
                 return ControlFlow::Break(());
             }
         }
-        peak_overlap = peak_overlap.max(s.stats().max_overlap_ratio);
+        peak_overlap = peak_overlap.max(s.max_overlap_ratio());
         moving_steps += s.moving_count() as u64;
         let x = sample(s);
         samples.push(x);

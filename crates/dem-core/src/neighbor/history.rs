@@ -35,9 +35,15 @@ impl<H: Copy + Default + Send + Sync> OldLists<H> {
         pool: &rayon::ThreadPool,
     ) -> Self {
         let ids = &particles.id;
+        // Turned into ids in place: no second partner array at the peak.
+        let mut partner_ids = std::mem::take(&mut list.partners);
+        pool.install(|| {
+            partner_ids
+                .par_iter_mut()
+                .for_each(|j| *j = ids[*j as usize])
+        });
         Self {
-            partner_ids: pool
-                .install(|| list.partners.par_iter().map(|&j| ids[j as usize]).collect()),
+            partner_ids,
             local_of_id: particles.index.clone(),
             offsets: std::mem::take(&mut list.offsets),
             history: std::mem::take(&mut list.history),

@@ -76,6 +76,20 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
         }
     }
 
+    /// Heap bytes held: (the lists, the springs).
+    pub fn heap_bytes(&self) -> (usize, usize) {
+        use crate::simulation::bytes;
+        (
+            bytes(&self.offsets)
+                + bytes(&self.partners)
+                + bytes(&self.slab_bounds)
+                + bytes(&self.serial)
+                + bytes(&self.wall_offsets)
+                + bytes(&self.wall_ids),
+            bytes(&self.history) + bytes(&self.wall_history),
+        )
+    }
+
     /// Re-sorts `particles` by cell and rebuilds every list, carrying the
     /// history of pairs that persist.
     pub fn rebuild<S: Space>(
@@ -123,7 +137,14 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
         let binned = grid.bin::<S>(&particles.position);
         // Keep what is needed to carry history (nothing for zero-size history).
         let carry = std::mem::size_of::<H>() > 0;
-        let old = carry.then(|| OldLists::take(self, particles, pool));
+        let old = if carry {
+            Some(OldLists::take(self, particles, pool))
+        } else {
+            // Nothing to carry: the old lists go before the new are built.
+            self.partners = Vec::new();
+            self.wall_ids = Vec::new();
+            None
+        };
         particles.permute(&binned.order);
         let slabs = Slabs::new(&grid, S::DIM, &binned.start, n);
         let found = find_pairs(particles, &grid, &binned, &slabs, domain, skin, r_max, pool);

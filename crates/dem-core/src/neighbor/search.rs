@@ -159,13 +159,16 @@ pub(super) fn find_pairs<S: Space>(
             })
             .collect()
     });
+    // Gathered at exact capacity (the list is the largest array a
+    // rebuild makes, and growing by doubling would hold up to twice it).
+    let total = |f: fn(&Built) -> usize| built.iter().map(f).sum::<usize>();
     let mut offsets = Vec::with_capacity(n + 1);
     offsets.push(0u32);
-    let mut partners = Vec::new();
+    let mut partners = Vec::with_capacity(total(|c| c.1.len()));
     let mut wall_offsets = Vec::with_capacity(n + 1);
     wall_offsets.push(0u32);
-    let mut wall_ids = Vec::new();
-    let mut serial = Vec::new();
+    let mut wall_ids = Vec::with_capacity(total(|c| c.3.len()));
+    let mut serial = Vec::with_capacity(total(|c| c.4.len()));
     for (counts, p, wcounts, w, ser) in built {
         serial.extend_from_slice(&ser);
         for cnt in counts {

@@ -93,6 +93,8 @@ pub struct Stats {
     pub max_overlap_ratio: f64,
     /// Wall-clock time spent in each phase of the step since the start.
     pub times: PhaseTimes,
+    /// Heap bytes the simulation held when the counters were read.
+    pub memory: super::Memory,
 }
 
 /// Wall-clock time per phase of [`Simulation::step`](super::Simulation::step), summed over the run

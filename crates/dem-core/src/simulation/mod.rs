@@ -12,11 +12,14 @@ mod clock;
 mod config;
 mod diagnostics;
 mod hook;
+mod memory;
 mod step;
 
 pub use config::{Config, PhaseTimes, Stats};
 pub use diagnostics::{ContactRecord, Partner};
 pub use hook::Drive;
+pub use memory::Memory;
+pub(crate) use memory::bytes;
 
 /// A DEM simulation of particles under a contact law `L` in space `S`.
 ///
@@ -157,7 +160,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
         self.step
     }
 
-    /// Counters.
+    /// Counters, with the heap bytes held now.
     pub fn stats(&self) -> Stats {
         Stats {
             steps: self.step,
@@ -165,7 +168,14 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             listed_pairs: self.list.partners.len(),
             max_overlap_ratio: self.max_overlap_ratio,
             times: self.times,
+            memory: self.memory(),
         }
+    }
+
+    /// Largest overlap / smaller diameter in the last force evaluation
+    /// (as in [`Stats`], without counting the memory).
+    pub fn max_overlap_ratio(&self) -> f64 {
+        self.max_overlap_ratio
     }
 
     /// Sets gravity (e.g. to ramp it during preparation).
