@@ -70,6 +70,10 @@ pub struct Measurement {
     /// (the binary's pages, the runtime): the fixed part of `peak_rss`.
     #[serde(default)]
     start_rss: Option<u64>,
+    /// Heap bytes the engine held at the end of the run (`dem_core::Memory`:
+    /// bodies, list, history, scratch).
+    #[serde(default)]
+    held: Option<[u64; 4]>,
     /// Raw peak force on the intruder and its time after first contact.
     f_max_raw: Option<f64>,
     t_max_raw: Option<f64>,
@@ -104,6 +108,15 @@ impl Measurement {
             dt,
             peak_rss: None,
             start_rss: None,
+            held: Some(
+                [
+                    e.memory.bodies,
+                    e.memory.list,
+                    e.memory.history,
+                    e.memory.scratch,
+                ]
+                .map(|b| b as u64),
+            ),
             f_max_raw: None,
             t_max_raw: None,
             force_series: Vec::new(),
@@ -567,7 +580,7 @@ fn table(rows: &[Measurement], o: &Options) -> String {
     );
     let _ = writeln!(
         s,
-        "- Each scene ran in a fresh process. ns/particle-step = wall time of the run / (bodies × steps); the split is the engine's own phase timers (`dem_core::PhaseTimes`: neighbour-list rebuilds, the force pass, the closing kick, the drift), \"other\" is the rest of the run (setup, recording the intruder, stop rule). Peak memory is the process's peak resident set (`VmHWM`, including the loaded bed) per body; \"above start\" subtracts the resident set the child had before it read anything (the binary's pages and the runtime, a fixed ~MB that dominates small scenes).\n"
+        "- Each scene ran in a fresh process. ns/particle-step = wall time of the run / (bodies × steps); the split is the engine's own phase timers (`dem_core::PhaseTimes`: neighbour-list rebuilds, the force pass, the closing kick, the drift), \"other\" is the rest of the run (setup, recording the intruder, stop rule). Peak memory is the process's peak resident set (`VmHWM`, including the loaded bed) per body; \"above start\" subtracts the resident set the child had before it read anything (the binary's pages and the runtime, a fixed ~MB that dominates small scenes). \"Engine holds\" is the simulation's own heap at the end of the run (`dem_core::Memory`, from its arrays' capacities: bodies / neighbour list / contact springs / step scratch), per body; the resident peak also holds the rebuild's old and new lists at once, the caller's bed and record, and freed blocks the allocator keeps.\n"
     );
     if !rows.is_empty() {
         s.push_str(&table_rows(rows));
@@ -580,11 +593,11 @@ fn table_rows(rows: &[Measurement]) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "| scene | bodies | steps | threads | ns / particle-step | neighbour | pair | kick | drift | other | 2-thread speed-up | rebuilds | listed pairs / body | peak memory / body | above start / body |"
+        "| scene | bodies | steps | threads | ns / particle-step | neighbour | pair | kick | drift | other | 2-thread speed-up | rebuilds | listed pairs / body | peak memory / body | above start / body | engine holds / body (bodies / list / history / scratch) |"
     );
     let _ = writeln!(
         s,
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
     );
     for (k, r) in rows.iter().enumerate() {
         let ns = |x: f64| r.ns_per_particle_step(x);
@@ -609,9 +622,23 @@ fn table_rows(rows: &[Measurement]) -> String {
             }
             _ => "n/a".into(),
         };
+        let held = match r.held {
+            Some(h) => {
+                let per = |b: u64| b as f64 / r.bodies as f64;
+                format!(
+                    "{:.0} B ({:.0} / {:.0} / {:.0} / {:.0})",
+                    per(h.iter().sum()),
+                    per(h[0]),
+                    per(h[1]),
+                    per(h[2]),
+                    per(h[3])
+                )
+            }
+            None => "n/a".into(),
+        };
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {} | {:.2} | {} | {} |",
+            "| {} | {} | {} | {} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {:.1} | {} | {} | {:.2} | {} | {} | {} |",
             r.scene,
             r.bodies,
             r.steps,
@@ -626,7 +653,8 @@ fn table_rows(rows: &[Measurement]) -> String {
             r.rebuilds,
             r.listed_pairs as f64 / r.bodies as f64,
             mem,
-            above
+            above,
+            held
         );
     }
     s
