@@ -26,7 +26,7 @@ use std::path::{Path, PathBuf};
 
 use bed_prep::BedCache;
 use dem_core::Parallelism;
-use intruder::experiment::run_scene;
+use experiment::run_scene;
 use intruder::{ImpactRecord, ImpactSpec};
 
 /// Options of `cargo xtask active`.
@@ -72,7 +72,7 @@ struct Scene {
 
 fn scenes(quick: bool) -> Vec<Scene> {
     let two = move |v: f64| -> Result<ImpactSpec, String> {
-        let bed = crate::figures::bed_2d(0.0, 1.0, 785.0, 0.1, quick)?;
+        let bed = crate::figure_beds::bed_2d(0.0, 1.0, 785.0, 0.1, quick)?;
         let mut s = ImpactSpec::paper_fig3a(bed.grains, v);
         s.bed = bed;
         s.intruder.diameter = if quick { 5.0 } else { 7.0 };
@@ -81,7 +81,7 @@ fn scenes(quick: bool) -> Vec<Scene> {
     };
     let three = move |bed: &'static str, d: f64| {
         move |v: f64| -> Result<ImpactSpec, String> {
-            let bed = crate::beds::spec(bed, quick)?;
+            let bed = crate::figure_beds::spec(bed, quick)?;
             let mut s = ImpactSpec::paper_fig3a(bed.grains, v);
             s.intruder.density = 4.0 * bed.density;
             s.bed = bed;

@@ -25,9 +25,12 @@ use std::fmt::Write as _;
 use std::process::Command;
 
 use bed_prep::{BedCache, BedSpec, Preparation};
+
 use contact_laws::{Dim2, Dim3};
 use dem_core::Parallelism;
 use serde::{Deserialize, Serialize};
+
+use crate::figure_beds::spec;
 
 /// One bed of the set.
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -70,40 +73,6 @@ pub fn names(quick: bool) -> Vec<String> {
         v.push("3d100k:direct".into());
     }
     v
-}
-
-/// The spec of bed `name` (`quick`: a few hundred grains).
-pub fn spec(name: &str, quick: bool) -> Result<BedSpec, String> {
-    let parts: Vec<&str> = name.split(':').collect();
-    match parts.as_slice() {
-        ["2d", mu, alpha] => {
-            let mu: f64 = mu.trim_start_matches("mu=").parse().map_err(|_| "bad mu")?;
-            let alpha: f64 = alpha
-                .trim_start_matches("alpha=")
-                .parse()
-                .map_err(|_| "bad alpha")?;
-            crate::figures::bed_2d(mu, alpha, 785.0, 0.1, quick)
-        }
-        [size, how] => {
-            let n = match (*size, quick) {
-                (_, true) => 1_500,
-                ("3d20k", false) => 20_000,
-                ("3d100k", false) => 100_000,
-                _ => return Err(format!("unknown bed {name:?}")),
-            };
-            let mut s = BedSpec::paper_3d(n);
-            match *how {
-                "direct" => {}
-                "frictionless" => s.protocol.prepare = Preparation::Frictionless,
-                // 2 × 2 copies of a bed a quarter the size (`protocol.tile`),
-                // in the same box.
-                "tiled" if s.grains.is_multiple_of(4) => s.protocol.tile = 2,
-                _ => return Err(format!("unknown preparation in {name:?}")),
-            }
-            Ok(s)
-        }
-        _ => Err(format!("unknown bed {name:?}")),
-    }
 }
 
 /// Makes bed `name` in this process (the `beds-one` child).
@@ -311,7 +280,7 @@ pub fn compare_derived(quick: bool, only: Option<&[String]>) -> Result<String, S
                 }
                 scene.intruder.lateral = pos.clone();
                 scene.intruder.speed = 0.1 * scene.vb();
-                let rec = intruder::experiment::run_scene(&scene, &cache, par, |_| {})
+                let rec = experiment::run_scene(&scene, &cache, par, |_| {})
                     .map_err(|e| e.to_string())?;
                 let g = scene.groups();
                 let p = rec.peak.ok_or("no contact")?;
@@ -448,8 +417,7 @@ fn both<S: dem_core::Space>(
     cache: &BedCache,
     par: Parallelism,
 ) -> Result<[(f64, f64); 2], String> {
-    let (bed, _) =
-        intruder::experiment::bed_of::<S>(scene, cache, par, |_| {}).map_err(|e| e.to_string())?;
+    let (bed, _) = experiment::bed_of::<S>(scene, cache, par, |_| {}).map_err(|e| e.to_string())?;
     let mut bare = bed.clone();
     bare.history = dem_core::SavedHistory::default();
     let mut out = [(0.0, 0.0); 2];
@@ -459,4 +427,49 @@ fn both<S: dem_core::Space>(
         out[k] = (p.f_max_raw, p.t_max_raw);
     }
     Ok(out)
+}
+
+/// `cargo xtask beds`: the report of [`make_all`] or [`compare_derived`],
+/// printed and (`write`) kept in `BENCHMARKS.md`.
+pub fn command(
+    quick: bool,
+    only: Option<Vec<String>>,
+    compare: bool,
+    write: bool,
+    line: &str,
+) -> Result<(), String> {
+    use crate::bench::{date, machine, write_section};
+    use std::path::Path;
+    let mut report = String::new();
+    let _ = std::fmt::Write::write_fmt(
+        &mut report,
+        format_args!(
+            "- **Date:** {}\n- **Machine:** {}\n- **Command:** `cargo xtask beds {}`\n- Each bed made in a fresh process at 2 threads; `(cached)`: read from the cache, its cost is the steps recorded when it was made.\n\n",
+            date(),
+            machine(),
+            line.trim_start_matches("beds").trim()
+        ),
+    );
+    if compare {
+        report.push_str(&compare_derived(quick, only.as_deref())?);
+        println!("{report}");
+        if write {
+            let key = match &only {
+                Some(o) => format!("beds: derived against direct: {}", o.join(",")),
+                None => "beds: derived against direct".to_string(),
+            };
+            write_section(Path::new("BENCHMARKS.md"), &key, &report)?;
+        }
+        return Ok(());
+    }
+    report.push_str(&make_all(quick, only.as_deref())?);
+    println!("{report}");
+    if write {
+        let key = match &only {
+            Some(o) => format!("beds: {}", o.join(",")),
+            None => "beds".to_string(),
+        };
+        write_section(Path::new("BENCHMARKS.md"), &key, &report)?;
+    }
+    Ok(())
 }

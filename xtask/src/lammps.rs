@@ -188,7 +188,7 @@ fn run_lammps(quick: bool, dir: &Path) -> Result<(LammpsRun, crate::Measurement,
         0.0
     };
     // The same dt as ours (scene (c) at 1 thread reports it).
-    let ours = crate::measure(Scene::Impact3d, 1, quick)?;
+    let ours = crate::bench::measure(Scene::Impact3d, 1, quick)?;
     let dt = ours.dt;
     let steps = ours.steps;
 

@@ -36,14 +36,11 @@
 
 use std::path::{Path, PathBuf};
 
-use bed_prep::{BedCache, BedSpec};
-use dem_core::{Dim2, Parallelism};
+use bed_prep::BedSpec;
+use experiment::chart::{self as plot, Chart, Corner, Curve};
+use experiment::{Batch, RunStore, RunSummary};
 use intruder::ImpactSpec;
-use intruder::experiment::{RunStore, RunSummary, run_scene};
-
 use intruder::accuracy::Accuracy;
-
-use crate::figures::plot::{self, Chart, Corner, Curve};
 
 /// Options of `cargo xtask tradeoff`.
 #[derive(Clone, Debug)]
@@ -80,7 +77,7 @@ struct Family {
 
 fn families(quick: bool) -> Vec<Family> {
     let two = move |v: f64| -> Result<ImpactSpec, String> {
-        let bed = crate::figures::bed_2d(0.0, 1.0, 785.0, 0.1, quick)?;
+        let bed = crate::figure_beds::bed_2d(0.0, 1.0, 785.0, 0.1, quick)?;
         let mut s = ImpactSpec::paper_fig3a(bed.grains, v);
         s.bed = bed;
         s.intruder.diameter = if quick { 5.0 } else { 7.0 };
@@ -128,23 +125,16 @@ fn dt_fractions(quick: bool) -> (Vec<u32>, u32) {
     }
 }
 
+/// The runs of the measurement, through the one batch runner.
 struct Runner<'a> {
-    store: &'a RunStore,
-    cache: BedCache,
-    version: &'a str,
-    par: Parallelism,
+    batch: Batch<'a>,
     count: usize,
 }
 
 impl Runner<'_> {
     fn run(&mut self, spec: &ImpactSpec) -> Result<RunSummary, String> {
         self.count += 1;
-        if let Some(s) = self.store.load(spec, self.version) {
-            return Ok(s);
-        }
-        let rec = run_scene(spec, &self.cache, self.par, |_| {}).map_err(|e| e.to_string())?;
-        let s = RunSummary::of(&rec, self.version).ok_or("the intruder never touched the bed")?;
-        self.store.save(&s).map_err(|e| e.to_string())?;
+        let s = self.batch.summary(spec).map_err(|e| e.to_string())?;
         eprintln!(
             "[tradeoff {}] v0/v_b = {:.0e}, dt = t_c/{:.0}, skin {}, {} bodies: F_max/unit {:.4e}, {} steps in {:.1} s",
             self.count,
@@ -163,14 +153,10 @@ impl Runner<'_> {
     /// only, the bed settled under its own law.
     fn run_on(&mut self, spec: &ImpactSpec, bed_of: &ImpactSpec) -> Result<RunSummary, String> {
         self.count += 1;
-        if let Some(s) = self.store.load(spec, self.version) {
-            return Ok(s);
-        }
-        let (bed, _) = intruder::experiment::bed_of::<Dim2>(bed_of, &self.cache, self.par, |_| {})
+        let s = self
+            .batch
+            .summary_on(spec, Some(bed_of))
             .map_err(|e| e.to_string())?;
-        let rec = intruder::run_impact(spec, &bed, self.par).map_err(|e| e.to_string())?;
-        let s = RunSummary::of(&rec, self.version).ok_or("the intruder never touched the bed")?;
-        self.store.save(&s).map_err(|e| e.to_string())?;
         eprintln!(
             "[tradeoff {}] v0/v_b = {:.0e}, μ = {:e} on the μ = 0 bed: F_max/unit {:.4e}, {} steps in {:.1} s",
             self.count, s.speed_ratio, spec.bed.law.mu, s.force, s.steps, s.wall_seconds
@@ -493,9 +479,12 @@ fn report(all: &[Measured], quick: bool, version: &str) -> String {
             m.family,
             m.speed,
             if m.plateau {
-                " (plateau: F_max < 3 M g; left out of the presets)"
+                format!(
+                    " (plateau: {}; left out of the presets)",
+                    experiment::fit::plateau_rule(&scaling_fit::protocol::Rules::default())
+                )
             } else {
-                ""
+                String::new()
             }
         ));
         t.push_str("| knob | setting | F_max error % | t_max error % | particle-steps | wall s |\n|---|---|---|---|---|---|\n");
@@ -563,16 +552,15 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
         }
     });
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let store = crate::figures::run_store(&out, opts.quick);
+    let store: RunStore = crate::figures::run_store(&out, opts.quick);
     let version = opts
         .code_version
         .clone()
-        .unwrap_or_else(|| crate::figures::code_version(root));
+        .unwrap_or_else(|| experiment::CODE_VERSION.to_string());
     let mut runner = Runner {
-        store: &store,
-        cache: BedCache::default_location(),
-        version: &version,
-        par: Parallelism::Threads(opts.threads),
+        batch: Batch::new(&store)
+            .with_threads(opts.threads)
+            .with_version(version.clone()),
         count: 0,
     };
     let mut all = Vec::new();
@@ -588,9 +576,9 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
         return Err("no scene could be measured".into());
     }
     let charts: Vec<Chart> = all.iter().map(chart).collect();
-    plot::draw_grid(&charts, 3, &out.join("tradeoff"))?;
+    plot::draw_grid(&charts, 3, &out.join("tradeoff")).map_err(|e| e.to_string())?;
     let mut text = report(&all, opts.quick, &version);
-    let present = crate::figures::code_version(root);
+    let present = experiment::CODE_VERSION;
     if present != version {
         text = text.replacen(
             "\n\n",

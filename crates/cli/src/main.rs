@@ -1,11 +1,8 @@
-//! `granimpact`: beds, impacts, sweeps and fits from the command line.
-//! A thin layer over `bed-prep`, `intruder` and `scaling-fit`.
+//! `granimpact`: beds, impacts, studies and fits from the command line.
+//! Clap and printing over the `experiment` crate.
 
-#[cfg(test)]
-mod fuzz;
 mod output;
-mod scene_file;
-mod sweep;
+mod study;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -71,21 +68,26 @@ enum Command {
         #[arg(long)]
         active_region: Option<f64>,
     },
-    /// Run a sweep described by a TOML file (resumable).
-    Sweep {
-        /// Sweep file (TOML).
+    /// Run a study file: its runs (resumable), the results table, the fits
+    /// with 95 % intervals, the figures (SVG and PNG) and a Markdown report.
+    Study {
+        /// Study file (TOML; see `studies/` for the paper's).
         spec: PathBuf,
-        /// Output folder (runs are kept there and skipped on restart).
-        #[arg(long, default_value = "granimpact-sweep")]
-        out: PathBuf,
-        /// Run only shard k of n (k in 1..=n), e.g. `--shard 2/8` for a batch array.
+        #[command(flatten)]
+        batch: study::BatchArgs,
+        /// Run the study's `[quick]` variant (small beds, few speeds).
         #[arg(long)]
-        shard: Option<String>,
-        /// Runs at a time (threads are shared among them).
-        #[arg(long, default_value_t = 1)]
-        jobs: usize,
+        quick: bool,
     },
-    /// Fit the scaling laws to a results table written by `sweep`.
+    /// Run a study file's runs and write only the results table
+    /// (`<out>/results.csv`), without fits, figures or report.
+    Sweep {
+        /// Study (sweep) file (TOML).
+        spec: PathBuf,
+        #[command(flatten)]
+        batch: study::BatchArgs,
+    },
+    /// Fit the scaling laws to a results table written by `study` or `sweep`.
     Fit {
         /// Results table (CSV).
         table: PathBuf,
@@ -99,13 +101,6 @@ enum Command {
         #[arg(long)]
         print_default: bool,
     },
-}
-
-/// The embedded default scene: the paper's Fig. 3a (2D, D = 7, d = 1,
-/// σ_g = 1, K = 785, σ_i = 4, g = 0.1, μ = 0, α = 1) at v0/v_b = 0.1 on a
-/// 10,000-disk bed.
-pub fn default_scene() -> ImpactSpec {
-    ImpactSpec::paper_fig3a(10_000, 0.1)
 }
 
 /// Comments after the law's choice fields of a printed scene, naming the
@@ -144,25 +139,7 @@ fn annotate_law_choices(toml: &str) -> String {
 }
 
 fn read_scene(path: Option<&Path>) -> Result<ImpactSpec, String> {
-    let Some(path) = path else {
-        return Ok(default_scene());
-    };
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let (text, accuracy) = scene_file::take_accuracy(&text, path)?;
-    let mut spec: ImpactSpec = scene_file::parse(&text, path)?;
-    if let Some(a) = accuracy {
-        a.apply(&mut spec);
-    }
-    spec.validate()
-        .map_err(|e| scene_file::scene_error(&text, path, "", &e))?;
-    // A bed file is named relative to the scene file.
-    if let Some(file) = &spec.bed.file
-        && Path::new(file).is_relative()
-    {
-        let dir = path.parent().unwrap_or(Path::new("."));
-        spec.bed.file = Some(dir.join(file).display().to_string());
-    }
-    Ok(spec)
+    experiment::input::read_scene(path).map_err(|e| e.to_string())
 }
 
 fn parallelism(threads: Option<usize>) -> Result<Parallelism, String> {
@@ -219,17 +196,13 @@ fn bed_for<S: Space>(scene: &ImpactSpec, par: Parallelism) -> Result<Bed<S>, bed
     Ok(bed)
 }
 
-fn run_one(spec: &ImpactSpec, par: Parallelism) -> Result<ImpactRecord, intruder::ImpactError> {
-    run_with(spec, par, None)
-}
-
 fn run_with(
     spec: &ImpactSpec,
     par: Parallelism,
     snaps: Option<intruder::Snapshots<'_>>,
 ) -> Result<ImpactRecord, intruder::ImpactError> {
     announce_bed(spec);
-    intruder::experiment::run_scene_with(
+    experiment::run_scene_with(
         spec,
         &BedCache::default_location(),
         par,
@@ -286,7 +259,8 @@ fn run(cli: Cli) -> Result<(), String> {
             if !print_default {
                 return Err("nothing to do: use `granimpact scene --print-default`".into());
             }
-            let text = toml::to_string(&default_scene()).map_err(|e| e.to_string())?;
+            let text =
+                toml::to_string(&experiment::input::default_scene()).map_err(|e| e.to_string())?;
             print!("{}", annotate_law_choices(&text));
             Ok(())
         }
@@ -402,12 +376,8 @@ fn run(cli: Cli) -> Result<(), String> {
                 Err(e) => Err(e.to_string()),
             }
         }
-        Command::Sweep {
-            spec,
-            out,
-            shard,
-            jobs,
-        } => sweep::run(&spec, &out, shard.as_deref(), jobs, par),
-        Command::Fit { table, json } => sweep::fit(&table, json.as_deref()),
+        Command::Study { spec, batch, quick } => study::study(&spec, &batch, quick, par),
+        Command::Sweep { spec, batch } => study::sweep(&spec, &batch, par),
+        Command::Fit { table, json } => study::fit(&table, json.as_deref()),
     }
 }

@@ -9,10 +9,7 @@ use bed_prep::lammps::DataFile;
 use dem_core::Space;
 use intruder::ImpactRecord;
 
-/// The code version written into outputs: crate version + git commit.
-pub const CODE_VERSION: &str = env!("GRANIMPACT_VERSION");
-
-pub use intruder::experiment::{RunSummary as Summary, scene_hash};
+use experiment::{CODE_VERSION, RunSummary as Summary, scene_hash};
 
 /// The summary of a record (`None` if the intruder never touched), with
 /// this binary's code version.
@@ -29,13 +26,12 @@ pub fn print_summary(rec: &ImpactRecord) {
         );
         return;
     };
-    let (fu, tu) = if rec.spec.bed.dimension == 2 {
-        ("K D", "D/v_b")
-    } else {
-        ("E* D²", "D/v_b")
-    };
+    let (fu, tu) = (
+        scaling_fit::Groups::force_unit_name(rec.spec.bed.dimension),
+        scaling_fit::Groups::TIME_UNIT_NAME,
+    );
     println!(
-        "v0/v_b = {:.4e} (v0 = {:.4e}), M g = {:.4e}, {} steps at dt = {:.3e}, stopped: {:?}, {:.1} s",
+        "v0/v_b = {:.4e} (v0 = {:.4e}), M g = {:.4e}, {} steps at dt = {:.3e}, stopped: {}, {:.1} s",
         s.speed_ratio, rec.spec.intruder.speed, s.weight, s.steps, s.dt, s.stop, secs
     );
     if let Some(moving) = rec.moving_steps {
@@ -69,9 +65,12 @@ pub fn print_summary(rec: &ImpactRecord) {
         s.t_max_smooth / s.time_unit
     );
     println!(
-        "early stage ended at {:.4e} {tu} after contact ({:?}); largest force of the whole run {:.5e} {fu} at {:.4e} {tu}",
+        "early stage ended at {:.4e} {tu} after contact ({}); largest force of the whole run {:.5e} {fu} at {:.4e} {tu}",
         s.early_end / s.time_unit,
-        rec.peak.map(|p| p.early_end_by),
+        rec.peak.map_or("no contact".to_string(), |p| p
+            .early_end_by
+            .name()
+            .to_string()),
         s.f_max_global / s.force_unit,
         s.t_max_global / s.time_unit
     );

@@ -27,7 +27,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::extract::Sample;
+use crate::sample::Sample;
 
 /// What ended the early stage.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -39,6 +39,17 @@ pub enum EarlyEnd {
     Relaxed,
     /// The recorded run ended first (the early stage is the whole run).
     RunEnd,
+}
+
+impl EarlyEnd {
+    /// Its one spelling, on screen and in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            EarlyEnd::Depth => "depth",
+            EarlyEnd::Relaxed => "relaxed",
+            EarlyEnd::RunEnd => "run end",
+        }
+    }
 }
 
 /// Parameters of the early-stage rule (see the module docs).

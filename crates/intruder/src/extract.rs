@@ -20,25 +20,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::early::{EarlyEnd, EarlyRule, EarlyStage};
-
-/// One recorded step.
-#[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Sample {
-    /// Time since launch.
-    pub time: f64,
-    /// Grain force on the intruder, upward component (gravity excluded).
-    pub force: f64,
-    /// Horizontal component(s) of the grain force (x; and y in 3D).
-    pub lateral_force: [f64; 2],
-    /// Height of the intruder's centre.
-    pub height: f64,
-    /// Vertical velocity (negative while sinking).
-    pub velocity: f64,
-    /// Vertical acceleration, `F/M − g`.
-    pub acceleration: f64,
-    /// Number of grains (and walls) touching the intruder.
-    pub contacts: u32,
-}
+use crate::sample::Sample;
 
 /// The extracted peak (see the module docs for the rule).
 #[derive(Copy, Clone, Debug, PartialEq, Serialize, Deserialize)]

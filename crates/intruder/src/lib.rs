@@ -5,27 +5,26 @@
 //! step, ends the run by a stated [`StopRule`], and extracts the early-stage
 //! peak force `F_max` and its time `t_max` after first contact by a stated
 //! rule ([`early`], [`extract()`]). [`models`] holds the added-mass, shock-theory and
-//! Poncelet predictions the paper compares against. [`experiment`] is the
-//! layer a tool calls: a scene from data to a stored result in the paper's
-//! dimensionless groups.
+//! Poncelet predictions the paper compares against. Running scenes from
+//! files, stores of runs and fits are the `experiment` crate's.
 
 pub mod accuracy;
 pub mod early;
 pub mod envelope;
 pub mod error;
-pub mod experiment;
 pub mod extract;
 pub mod models;
 pub mod run;
+pub mod sample;
 pub mod scene;
 pub mod stability;
-pub mod suggest;
 
 pub use early::{EarlyEnd, EarlyRule, EarlyStage};
 pub use error::ImpactError;
-pub use extract::{Extraction, Sample, extract};
+pub use extract::{Extraction, extract};
 pub use run::{
     ImpactRecord, Snapshots, StopReason, launch_position, run_impact, run_impact_owned,
     run_impact_with,
 };
+pub use sample::Sample;
 pub use scene::{ImpactSpec, IntruderSpec, StopRule};

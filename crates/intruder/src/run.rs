@@ -23,7 +23,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::early::{EarlyEnd, EarlyRule, EarlyStage};
 use crate::error::ImpactError;
-use crate::extract::{Extraction, Sample, extract};
+use crate::extract::{Extraction, extract};
+use crate::sample::Sample;
 use crate::scene::ImpactSpec;
 use crate::stability::step_limit;
 
@@ -44,6 +45,26 @@ pub enum StopReason {
     Steps,
     /// The run went unstable (see [`ImpactRecord::incomplete`]).
     Unstable,
+}
+
+impl StopReason {
+    /// Its one spelling, on screen, in JSON and in CSV.
+    pub fn name(self) -> &'static str {
+        match self {
+            StopReason::Relaxed => "relaxed",
+            StopReason::Depth => "depth",
+            StopReason::Stopped => "stopped",
+            StopReason::Cap => "cap",
+            StopReason::Steps => "steps",
+            StopReason::Unstable => "unstable",
+        }
+    }
+}
+
+impl std::fmt::Display for StopReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
 }
 
 /// The result of one impact.

@@ -159,7 +159,7 @@ impl ImpactSpec {
     /// `v0/v_b = speed_ratio`.
     pub fn paper_fig3a(grains: usize, speed_ratio: f64) -> Self {
         let bed = BedSpec::paper_2d(grains);
-        let vb = (bed.law.modulus / bed.density).sqrt();
+        let vb = scaling_fit::Groups::bulk_speed(bed.law.modulus, bed.density);
         Self {
             bed,
             intruder: IntruderSpec {
@@ -300,19 +300,6 @@ impl ImpactSpec {
             }
         }
         Ok(())
-    }
-
-    /// The largest grain diameter the bed's size distribution allows.
-    pub fn largest_grain_diameter(&self) -> f64 {
-        match &self.bed.sizes {
-            bed_prep::SizeDistribution::Bidisperse {
-                diameter, ratio, ..
-            } => diameter * ratio.max(1.0),
-            bed_prep::SizeDistribution::Spread { diameter, spread } => diameter * (1.0 + spread),
-            bed_prep::SizeDistribution::List { diameters } => {
-                diameters.iter().copied().fold(0.0, f64::max)
-            }
-        }
     }
 }
 

@@ -34,7 +34,7 @@ impl Groups {
     /// as 3) with grain `modulus` (`K` or `E*`), grain `density` (`σ_g` or
     /// `ρ_g`) and intruder `diameter` `D`.
     pub fn new(dimension: u8, modulus: f64, density: f64, diameter: f64) -> Self {
-        let vb = (modulus / density).sqrt();
+        let vb = Self::bulk_speed(modulus, density);
         let force_unit = if dimension == 2 {
             modulus * diameter
         } else {
@@ -46,6 +46,20 @@ impl Groups {
             time_unit: diameter / vb,
         }
     }
+
+    /// `v_b = sqrt(modulus/density)`: `sqrt(K/σ_g)` in 2D, `sqrt(E*/ρ_g)`
+    /// in 3D.
+    pub fn bulk_speed(modulus: f64, density: f64) -> f64 {
+        (modulus / density).sqrt()
+    }
+
+    /// The force unit's name: `K D` (2D) or `E* D²` (3D).
+    pub fn force_unit_name(dimension: u8) -> &'static str {
+        if dimension == 2 { "K D" } else { "E* D²" }
+    }
+
+    /// The time unit's name.
+    pub const TIME_UNIT_NAME: &'static str = "D/v_b";
 
     /// `F` in units of the force unit.
     pub fn force(&self, f: f64) -> f64 {

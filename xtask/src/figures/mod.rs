@@ -1,38 +1,24 @@
 //! `cargo xtask figures [--quick] [--only fig3a,…] [--out DIR]`: every
-//! figure of the paper and ours, from nothing (beds from the cache, made on
-//! first use), through the library's experiment layer
-//! (`intruder::experiment`) and fit protocol (`scaling_fit::protocol`).
+//! figure of the paper and ours, from the study files in `studies/`
+//! through the `experiment` crate (the runner, the store, the fits, the
+//! charts and the report's text), and `figures/REPORT.md` assembled from
+//! them.
 //!
-//! - The runs are declared as data in [`declare`]: each study's series and
-//!   scenes, and the figures drawn from it.
 //! - Finished runs are kept in `$GRANIMPACT_CACHE/../figure-runs/` (or
-//!   `<out>/runs` with `--quick`), keyed by scene hash and the engine's code
-//!   version, so a second call redoes only what is missing.
-//! - Every figure is written as `<out>/<id>.svg` and `.png`, and
-//!   `<out>/REPORT.md` embeds them with the runs behind them, the fitted
-//!   exponents with their 95 % intervals beside the paper's, and the
-//!   measurement protocol.
-//! - `--quick` runs the same studies on small beds (400 disks, 1,500
-//!   spheres) and few speeds, in a few minutes: what CI runs, checking that
+//!   `<out>/runs` with `--quick`), keyed by scene hash and code version,
+//!   so a second call redoes only what is missing.
+//! - `--quick` runs each study's `[quick]` variant (400 disks, 1,500
+//!   spheres, few speeds) in a few minutes: what CI runs, checking that
 //!   every figure file appears and every fit is finite.
 
-mod charts;
-mod declare;
 mod photoelastic;
-pub(crate) mod plot;
-mod report;
-mod runs;
-mod virtual_lab;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use dem_core::Parallelism;
-use intruder::experiment::RunStore;
-use scaling_fit::protocol::Rules;
-
-pub use declare::bed_2d;
-pub use runs::code_version;
+use experiment::report::{self, Extra, Section};
+use experiment::study::{Scale, Study};
+use experiment::{Options as RunOptions, RunStore};
 
 /// Options of `cargo xtask figures`.
 #[derive(Clone, Debug)]
@@ -41,15 +27,40 @@ pub struct Options {
     pub quick: bool,
     /// Only these figure ids (their studies run whole).
     pub only: Option<Vec<String>>,
-    /// Output folder (default `figures/`, or `target/figures-quick/` with
-    /// `--quick`).
+    /// Output folder (default `figures/`, or `target/figures-quick/`).
     pub out: Option<PathBuf>,
     /// Threads per run.
     pub threads: usize,
-    /// Use the runs stored under this engine version instead of the
-    /// present one (to redraw from runs made before a change; the report
-    /// names the version the runs came from).
+    /// Redraw from the runs stored under this code version.
     pub code_version: Option<String>,
+}
+
+/// The studies in the order they run: the paper's main figure first, then
+/// the traces and the 3D set (a long full run stopped early has the most
+/// telling studies done); files not listed run after these, by name.
+const ORDER: [&str; 9] = [
+    "fig3ab", "traces", "fig4cd", "fig4ab", "fig3cd", "map3d", "boundary", "size3d", "virtual",
+];
+
+/// Every study file of `root/studies`, in run order.
+pub fn studies(root: &Path, scale: Scale) -> Result<Vec<Study>, String> {
+    let dir = root.join("studies");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .map_err(|e| format!("{}: {e}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort_by_key(|p| {
+        let stem = p.file_stem().map(|s| s.to_string_lossy().into_owned());
+        let at = stem
+            .as_deref()
+            .and_then(|s| ORDER.iter().position(|n| *n == s));
+        (at.unwrap_or(ORDER.len()), stem)
+    });
+    files
+        .iter()
+        .map(|p| Study::read(p, scale).map_err(|e| e.to_string()))
+        .collect()
 }
 
 /// Where finished runs are kept: `<out>/runs` at quick scale, else
@@ -62,154 +73,224 @@ pub fn run_store(out: &Path, quick: bool) -> RunStore {
     }
 }
 
+/// Keeps only the studies and figures `--only` names.
+fn select(studies: &mut Vec<Study>, only: &[String]) -> Result<(), String> {
+    let mut known: Vec<&str> = studies
+        .iter()
+        .flat_map(|s| s.figures.iter().map(|f| f.id.as_str()))
+        .collect();
+    known.push("fig1");
+    if let Some(bad) = only.iter().find(|o| !known.contains(&o.as_str())) {
+        return Err(format!(
+            "unknown figure `{bad}` in --only: must be one of {}",
+            known.join(", ")
+        ));
+    }
+    studies.retain(|s| s.figures.iter().any(|f| only.contains(&f.id)));
+    for s in studies.iter_mut() {
+        s.figures.retain(|f| only.contains(&f.id));
+    }
+    Ok(())
+}
+
 /// Runs the figure set and writes the figures and the report.
 pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
-    let scale = declare::Scale { quick: opts.quick };
+    let scale = if opts.quick {
+        Scale::Quick
+    } else {
+        Scale::Full
+    };
     let out = opts.out.clone().unwrap_or_else(|| {
-        if opts.quick {
-            root.join("target/figures-quick")
+        root.join(if opts.quick {
+            "target/figures-quick"
         } else {
-            root.join("figures")
-        }
+            "figures"
+        })
     });
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     let store = run_store(&out, opts.quick);
-    let present = runs::code_version(root);
-    let version = opts.code_version.clone().unwrap_or_else(|| present.clone());
-    if version != present {
-        eprintln!("figures: using runs of engine {version} (the present engine is {present})");
+    let version = opts
+        .code_version
+        .clone()
+        .unwrap_or_else(|| experiment::CODE_VERSION.to_string());
+    if version != experiment::CODE_VERSION {
+        eprintln!(
+            "figures: using runs of engine {version} (the present engine is {})",
+            experiment::CODE_VERSION
+        );
     }
-    let mut studies = declare::studies(scale)?;
+    let mut studies = studies(root, scale)?;
     if let Some(only) = &opts.only {
-        let mut known: Vec<&str> = studies
-            .iter()
-            .flat_map(|s| s.figures.iter().map(|f| f.id))
-            .collect();
-        known.push("fig1");
-        if let Some(bad) = only.iter().find(|o| !known.contains(&o.as_str())) {
-            return Err(format!(
-                "unknown figure `{bad}` in --only: must be one of {}",
-                known.join(", ")
-            ));
-        }
-        studies.retain(|s| s.figures.iter().any(|f| only.iter().any(|o| o == f.id)));
-        for s in &mut studies {
-            s.figures.retain(|f| only.iter().any(|o| o == f.id));
-        }
+        select(&mut studies, only)?;
     }
-    let total: usize = studies
-        .iter()
-        .map(|s| s.series.iter().map(|x| x.scenes.len()).sum::<usize>())
-        .sum();
+    let total: usize = studies.iter().map(Study::len).sum();
     eprintln!(
         "figures: {} studies, {total} runs (code {version}); runs kept in {}",
         studies.len(),
         store.dir().display()
     );
     let started = Instant::now();
-    let mut counter = (0, total);
-    let rules = Rules::default();
-    let par = Parallelism::Threads(opts.threads);
+    let run_opts = RunOptions {
+        jobs: 1,
+        threads: opts.threads,
+        version: Some(version.clone()),
+        ..RunOptions::default()
+    };
     let mut sections = Vec::new();
+    let mut problems = Vec::new();
     for study in &studies {
-        let results = runs::run_study(study, &store, &version, par, &mut counter, started);
-        let fits = charts::fits(study, &results, &rules);
-        let mut drawn = Vec::new();
-        for figure in &study.figures {
-            if figure.plot == declare::Plot::Traces {
-                let panels = charts::trace_panels(study, &results);
-                plot::draw_grid(&panels, 2, &out.join(figure.id))?;
-            } else {
-                let chart = charts::chart(figure, study, &results, &fits);
-                plot::draw(&chart, &out.join(figure.id))?;
+        let name = study.name.clone();
+        let done = experiment::run_study(study, &store, &run_opts, |p| {
+            let v = p.scene.intruder.speed / p.scene.vb();
+            let what = match (&p.outcome.failure, p.outcome.finished()) {
+                (Some(f), _) => format!("FAILED ({f})"),
+                (None, Some(s)) => {
+                    format!("F_max/unit {:.3e}, {} steps, {}", s.force, s.steps, s.stop)
+                }
+                _ => "no result".into(),
+            };
+            eprintln!(
+                "[{}/{}] {name} · v0/v_b = {v:.3e}: {what} in {:.1} s (elapsed {:.0} s)",
+                p.done,
+                p.total,
+                p.seconds,
+                started.elapsed().as_secs_f64()
+            );
+        })
+        .map_err(|e| e.to_string())?;
+        for f in experiment::draw_figures(&done, &out).map_err(|e| e.to_string())? {
+            if !f.metadata().is_ok_and(|m| m.len() > 0) {
+                problems.push(format!("{} is missing", f.display()));
             }
-            eprintln!("  wrote {}.svg and .png", out.join(figure.id).display());
-            drawn.push(figure.clone());
         }
-        sections.push(report::Section {
-            study: study.clone(),
-            results,
-            fits,
-            figures: drawn,
-        });
+        problems.extend(check_fits(&done, opts.quick));
+        sections.push(done.section());
     }
-    // Fig. 1: synthetic photoelastic frames (two short runs, not stored).
     let mut extra = Vec::new();
     if opts
         .only
         .as_ref()
         .is_none_or(|o| o.iter().any(|x| x == "fig1"))
     {
-        let bed = declare::bed_2d(0.0, 1.0, 785.0, 0.1, opts.quick)?;
-        let mut spec = intruder::ImpactSpec::paper_fig3a(bed.grains, 0.1);
-        spec.bed = bed;
-        spec.intruder.diameter = if opts.quick { 5.0 } else { 7.0 };
-        spec.intruder.speed = 0.1 * spec.vb();
-        let text = photoelastic::make(&spec, &out.join("fig1"), &out.join("fig1-snapshots"))?;
-        eprintln!("  wrote {}.svg and .png", out.join("fig1").display());
-        extra.push(report::Extra {
-            id: "fig1",
-            title: "Fig. 1 (ours): synthetic photoelastic frames around t_max, 2D".into(),
-            text,
-        });
+        extra.push(fig1(root, &out, opts.quick)?);
     }
-    let text = report::write(
+    let text = assemble(
         &sections,
         &extra,
         &version,
         opts.quick,
-        &rules,
         started.elapsed().as_secs_f64(),
     );
     bed_prep::file::write_atomic(&out.join("REPORT.md"), text.as_bytes())
         .map_err(|e| e.to_string())?;
     eprintln!("wrote {}", out.join("REPORT.md").display());
-    // What CI checks: every figure file is there and every fit is finite.
-    let mut problems = Vec::new();
-    for s in &sections {
-        for f in &s.figures {
-            for ext in ["svg", "png"] {
-                let p = out.join(format!("{}.{ext}", f.id));
-                if !p.metadata().is_ok_and(|m| m.len() > 0) {
-                    problems.push(format!("{} is missing", p.display()));
-                }
-            }
-        }
-        if !s.study.fitted {
-            continue;
-        }
-        for fit in &s.fits {
-            match (&fit.force, &fit.time) {
-                (Some(f), Some(t)) if f.exponent.is_finite() && t.exponent.is_finite() => {}
-                // At full scale a series can lie on its plateau at almost
-                // every speed (g = 1 in Fig. 3c): the report says so, and
-                // only the quick set (CI) treats a missing fit as an error.
-                _ if !opts.quick => eprintln!(
-                    "figures: {} / {}: no fit ({}); the report says so",
-                    s.study.name,
-                    fit.series,
-                    fit.error.as_deref().unwrap_or("non-finite exponent")
-                ),
-                _ => problems.push(format!(
-                    "{} / {}: no finite fit ({})",
-                    s.study.name,
-                    fit.series,
-                    fit.error.as_deref().unwrap_or("non-finite exponent")
-                )),
-            }
-        }
-    }
-    for e in &extra {
-        for ext in ["svg", "png"] {
-            let p = out.join(format!("{}.{ext}", e.id));
-            if !p.metadata().is_ok_and(|m| m.len() > 0) {
-                problems.push(format!("{} is missing", p.display()));
-            }
-        }
-    }
     if problems.is_empty() {
         Ok(())
     } else {
         Err(problems.join("; "))
     }
+}
+
+/// Fig. 1: synthetic photoelastic frames (two short runs, not stored) of
+/// the first scene of `fig3ab`'s first series at `v0/v_b = 0.1`.
+fn fig1(root: &Path, out: &Path, quick: bool) -> Result<Extra, String> {
+    let scale = if quick { Scale::Quick } else { Scale::Full };
+    let study = Study::read(&root.join("studies/fig3ab.toml"), scale).map_err(|e| e.to_string())?;
+    let mut spec = study.series[0].scenes[0].clone();
+    spec.intruder.lateral = vec![0.5];
+    spec.intruder.speed = 0.1 * spec.vb();
+    let text = photoelastic::make(&spec, &out.join("fig1"), &out.join("fig1-snapshots"))?;
+    for ext in ["svg", "png"] {
+        if !out
+            .join(format!("fig1.{ext}"))
+            .metadata()
+            .is_ok_and(|m| m.len() > 0)
+        {
+            return Err(format!("fig1.{ext} is missing"));
+        }
+    }
+    eprintln!("  wrote {}.svg and .png", out.join("fig1").display());
+    Ok(Extra {
+        id: "fig1".into(),
+        title: "Fig. 1 (ours): synthetic photoelastic frames around t_max, 2D".into(),
+        text,
+    })
+}
+
+/// What CI checks of a study: every fit finite (at full scale a series can
+/// lie on its plateau at almost every speed, g = 1 in Fig. 3c: the report
+/// says so, and only the quick set treats a missing fit as an error).
+fn check_fits(done: &experiment::Done, quick: bool) -> Vec<String> {
+    if !done.study.fitted {
+        return Vec::new();
+    }
+    let mut problems = Vec::new();
+    for fit in &done.fits {
+        match (&fit.force, &fit.time) {
+            (Some(f), Some(t)) if f.exponent.is_finite() && t.exponent.is_finite() => {}
+            _ => {
+                let why = format!(
+                    "{} / {}: no finite fit ({})",
+                    done.study.name,
+                    fit.series,
+                    fit.error.as_deref().unwrap_or("non-finite exponent")
+                );
+                if quick {
+                    problems.push(why);
+                } else {
+                    eprintln!("figures: {why}; the report says so");
+                }
+            }
+        }
+    }
+    problems
+}
+
+/// `REPORT.md`: the header, the cost, the protocol, the exponents and what
+/// they say, then each figure with the runs behind it.
+fn assemble(
+    sections: &[Section],
+    extra: &[Extra],
+    version: &str,
+    quick: bool,
+    seconds: f64,
+) -> String {
+    let mut s = format!(
+        "# Figures: Krizou & Clark's scaling laws, regenerated\n\nGenerated by `cargo xtask figures{}` from the study files in `studies/` with engine code `{version}` in {seconds:.0} s. Every number below comes from the runs listed under each figure; nothing here is edited by hand.{}\n\n",
+        if quick { " --quick" } else { "" },
+        if quick {
+            " **Quick scale** (400-disk and 1,500-sphere beds, few speeds and positions): a check that the pipeline runs, not the paper's numbers."
+        } else {
+            ""
+        }
+    );
+    s.push_str(&report::cost(sections, seconds));
+    s.push('\n');
+    let rules = sections
+        .first()
+        .map(|x| x.study.rules.clone())
+        .unwrap_or_default();
+    s.push_str(&report::protocol(&rules));
+    s.push('\n');
+    let fitted: Vec<Section> = sections
+        .iter()
+        .filter(|x| x.study.fitted)
+        .map(|x| Section {
+            study: x.study.clone(),
+            results: x.results.clone(),
+            fits: x.fits.clone(),
+            figures: x.figures.clone(),
+        })
+        .collect();
+    s.push_str(&report::exponents(&fitted));
+    for e in extra {
+        s.push_str(&format!(
+            "\n## {}\n\n![{}]({}.png)\n\n{} ([SVG]({}.svg))\n\n",
+            e.title, e.title, e.id, e.text, e.id
+        ));
+    }
+    for sec in sections {
+        s.push_str(&report::section(sec));
+    }
+    s
 }

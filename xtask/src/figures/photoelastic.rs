@@ -15,11 +15,10 @@ use std::path::Path;
 
 use bed_prep::BedCache;
 use dem_core::Parallelism;
+use experiment::chart::{Chart, Corner, Curve, draw as plot};
+use experiment::{run_scene, run_scene_with};
 use intruder::ImpactSpec;
-use intruder::experiment::{run_scene, run_scene_with};
 use plotters::prelude::*;
-
-use super::plot::{self, Chart, Curve};
 
 /// One parsed snapshot: position, radius, kind and `σ1 − σ2` per body.
 struct Frame {
@@ -151,7 +150,7 @@ pub fn make(spec: &ImpactSpec, stem: &Path, tmp: &Path) -> Result<String, String
                 )
             })
             .collect(),
-        legend: plot::Corner::UpperRight,
+        legend: Corner::UpperRight,
         ..Chart::default()
     };
     plot::register_font()?;
@@ -168,7 +167,7 @@ pub fn make(spec: &ImpactSpec, stem: &Path, tmp: &Path) -> Result<String, String
     let _ = std::fs::remove_dir_all(tmp);
     Ok(format!(
         "Scene `{}` (2D, D = {d} d, v0/v_b = {:.2}): F_max/(K D) = {:.4e}, t_max v_b/D = {:.4e}; intensity I = sin²(c (σ1 − σ2)) with c = π/(2 × {reference:.3e}), the 95th percentile of σ1 − σ2 among the grains in view at t_max.",
-        intruder::experiment::scene_hash(spec),
+        experiment::scene_hash(spec),
         g.speed(spec.intruder.speed),
         g.force(peak.f_max_raw),
         g.time(peak.t_max_raw)

@@ -1,15 +1,15 @@
-//! Finished runs: their numbers ([`RunSummary`]) and a folder of them
-//! ([`RunStore`]).
+//! Finished runs: their numbers ([`RunSummary`]), their force traces
+//! ([`Trace`]) and a folder of them ([`RunStore`]), keyed by scene hash and
+//! code version.
 
 use std::path::{Path, PathBuf};
 
-use bed_prep::file::write_atomic;
-use bed_prep::{BedError, cache_key};
+use bed_prep::cache_key;
+use intruder::{ImpactRecord, ImpactSpec, StopReason};
 use serde::{Deserialize, Serialize};
 
-use super::scene_hash;
-use crate::run::{ImpactRecord, StopReason};
-use crate::scene::ImpactSpec;
+use crate::error::Error;
+use crate::run::scene_hash;
 
 /// One run's numbers: the early-stage peak (raw, the primary observable;
 /// smoothed beside it), the global maximum, and all of them in the
@@ -119,10 +119,59 @@ impl RunSummary {
     }
 }
 
-/// Finished runs in a folder, one JSON file per scene hash.
+/// `F(t)` of a run after first contact, in the scene's groups, thinned to
+/// at most [`Trace::POINTS`] samples.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Trace {
+    /// Time after first contact, in `D/v_b`.
+    pub time: Vec<f64>,
+    /// Force in the force unit.
+    pub force: Vec<f64>,
+}
+
+impl Trace {
+    /// The most samples a trace keeps.
+    pub const POINTS: usize = 4000;
+
+    /// The trace of `rec`: every k-th sample after first contact.
+    pub fn of(rec: &ImpactRecord) -> Self {
+        let g = rec.spec.groups();
+        let t0 = rec.peak.map_or(0.0, |p| p.t0);
+        let first = rec.samples.iter().position(|s| s.time >= t0).unwrap_or(0);
+        let after = &rec.samples[first..];
+        let step = after.len().div_ceil(Self::POINTS).max(1);
+        let (mut time, mut force) = (Vec::new(), Vec::new());
+        for s in after.iter().step_by(step) {
+            time.push(g.time(s.time - t0));
+            force.push(g.force(s.force));
+        }
+        Self { time, force }
+    }
+}
+
+/// Finished runs in a folder: `<dir>/<code version>/<scene hash>.json`, so
+/// that runs of several code versions live side by side and every tool that
+/// names the same version (the CLI, xtask) shares them. Every file is
+/// written atomically (a temporary file renamed into place), so several
+/// processes can fill one store at once: a reader sees a whole file or none.
 #[derive(Clone, Debug)]
 pub struct RunStore {
     dir: PathBuf,
+}
+
+/// A code version as a folder name: letters, digits, `.`, `-`, `_` kept,
+/// anything else `_`.
+fn folder(version: &str) -> String {
+    version
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '_') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
 }
 
 impl RunStore {
@@ -138,35 +187,60 @@ impl RunStore {
         &self.dir
     }
 
-    /// Where the finished run of `spec` is kept.
-    pub fn path(&self, spec: &ImpactSpec) -> PathBuf {
-        self.dir.join(format!("{}.json", scene_hash(spec)))
+    /// The folder of one code version's runs.
+    pub fn version_dir(&self, version: &str) -> PathBuf {
+        self.dir.join(folder(version))
+    }
+
+    /// Where the finished run of `spec` under `version` is kept.
+    pub fn path(&self, spec: &ImpactSpec, version: &str) -> PathBuf {
+        self.version_dir(version)
+            .join(format!("{}.json", scene_hash(spec)))
     }
 
     /// The finished run of `spec`, if its file exists, parses, is complete
-    /// and matches the scene and `code_version`.
-    pub fn load(&self, spec: &ImpactSpec, code_version: &str) -> Option<RunSummary> {
+    /// and matches the scene and `version`.
+    pub fn load(&self, spec: &ImpactSpec, version: &str) -> Option<RunSummary> {
         let hash = scene_hash(spec);
-        let bytes = std::fs::read(self.dir.join(format!("{hash}.json"))).ok()?;
+        let bytes = std::fs::read(self.path(spec, version)).ok()?;
         let s: RunSummary = serde_json::from_slice(&bytes).ok()?;
         (s.scene_hash == hash
-            && s.code_version == code_version
+            && s.code_version == version
             && &s.scene == spec
             && s.incomplete.is_none())
         .then_some(s)
     }
 
-    /// Writes `summary` atomically: as `<hash>.json` when complete, as
-    /// `<hash>.incomplete.json` (never read back as finished) when not.
-    pub fn save(&self, summary: &RunSummary) -> Result<PathBuf, BedError> {
+    /// Writes `summary` atomically under its code version: as
+    /// `<hash>.json` when complete, as `<hash>.incomplete.json` (never read
+    /// back as finished) when not.
+    pub fn save(&self, summary: &RunSummary) -> Result<PathBuf, Error> {
         let name = if summary.incomplete.is_some() {
             format!("{}.incomplete.json", summary.scene_hash)
         } else {
             format!("{}.json", summary.scene_hash)
         };
-        let path = self.dir.join(name);
+        let path = self.version_dir(&summary.code_version).join(name);
         let json = serde_json::to_vec_pretty(summary).expect("summaries encode");
-        write_atomic(&path, &json)?;
+        crate::error::write(&path, &json)?;
         Ok(path)
+    }
+
+    /// Where the trace of `spec` under `version` is kept.
+    fn trace_path(&self, spec: &ImpactSpec, version: &str) -> PathBuf {
+        self.version_dir(version)
+            .join(format!("{}.trace.json", scene_hash(spec)))
+    }
+
+    /// The stored trace of `spec`, if any.
+    pub fn load_trace(&self, spec: &ImpactSpec, version: &str) -> Option<Trace> {
+        let bytes = std::fs::read(self.trace_path(spec, version)).ok()?;
+        serde_json::from_slice(&bytes).ok()
+    }
+
+    /// Keeps the trace of `spec` (atomically).
+    pub fn save_trace(&self, spec: &ImpactSpec, version: &str, trace: &Trace) -> Result<(), Error> {
+        let json = serde_json::to_vec(trace).expect("traces encode");
+        crate::error::write(&self.trace_path(spec, version), &json)
     }
 }

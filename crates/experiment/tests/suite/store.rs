@@ -1,10 +1,10 @@
-//! The experiment layer: a scene run from data, its summary in the paper's
-//! groups, and the run store's resume rules.
+//! A scene run from data, its summary in the paper's groups, and the run
+//! store's resume rules.
 
 use bed_prep::{BedCache, BedSpec};
 use dem_core::Parallelism;
+use experiment::{RunStore, RunSummary, run_scene, scene_hash};
 use intruder::ImpactSpec;
-use intruder::experiment::{RunStore, RunSummary, SpeedRange, Sweep, run_scene, scene_hash};
 
 fn small_scene() -> ImpactSpec {
     let mut spec = ImpactSpec::paper_fig3a(300, 0.3);
@@ -19,7 +19,7 @@ fn small_scene() -> ImpactSpec {
 
 #[test]
 fn a_scene_runs_from_data_and_its_store_resumes_only_the_same_run() {
-    let dir = std::env::temp_dir().join(format!("intruder-experiment-{}", std::process::id()));
+    let dir = super::tmp("store");
     let cache = BedCache::new(dir.join("beds"));
     let spec = small_scene();
     let rec = run_scene(&spec, &cache, Parallelism::Threads(2), |_| {}).unwrap();
@@ -39,8 +39,14 @@ fn a_scene_runs_from_data_and_its_store_resumes_only_the_same_run() {
     assert!(store.load(&spec, "v1").is_none());
     store.save(&s).unwrap();
     assert_eq!(store.load(&spec, "v1").as_ref(), Some(&s));
-    // Another code version, or another scene, is never reused.
+    // Another code version, or another scene, is never reused; both
+    // versions' runs live side by side.
     assert!(store.load(&spec, "v2").is_none());
+    let mut s2 = s.clone();
+    s2.code_version = "v2".into();
+    store.save(&s2).unwrap();
+    assert_eq!(store.load(&spec, "v1").as_ref(), Some(&s));
+    assert_eq!(store.load(&spec, "v2").as_ref(), Some(&s2));
     let mut other = spec.clone();
     other.intruder.gap = 0.02;
     assert!(store.load(&other, "v1").is_none());
@@ -54,41 +60,5 @@ fn a_scene_runs_from_data_and_its_store_resumes_only_the_same_run() {
     let path = store.save(&partial).unwrap();
     assert!(path.to_string_lossy().ends_with(".incomplete.json"));
     assert!(store.load(&p2, "v1").is_none());
-
-    // A sweep over two speeds: one is done, one is pending.
-    let sweep = Sweep {
-        speed_ratio: SpeedRange {
-            from: 0.3,
-            to: 0.6,
-            count: 2,
-        },
-        ..Sweep::new(spec.clone())
-    };
-    let pending = sweep.pending(&store, "v1").unwrap();
-    assert_eq!(pending.len(), 1);
-    assert!((pending[0].intruder.speed / pending[0].vb() - 0.6).abs() < 1e-12);
     let _ = std::fs::remove_dir_all(&dir);
-}
-
-#[test]
-fn a_sweep_names_a_bad_field_and_counts_before_building() {
-    let base = small_scene();
-    let bad = Sweep {
-        vary: vec![("intruder.diamter".into(), vec![5.0.into()])],
-        ..Sweep::new(base.clone())
-    };
-    let e = bad.scenes().unwrap_err().to_string();
-    assert!(e.contains("did you mean `diameter`"), "{e}");
-    let huge = Sweep {
-        speed_ratio: SpeedRange {
-            from: 0.1,
-            to: 1.0,
-            count: 10_000,
-        },
-        mu: vec![0.0; 100],
-        ..Sweep::new(base)
-    };
-    assert_eq!(huge.len(), 1_000_000);
-    let e = huge.scenes().unwrap_err().to_string();
-    assert!(e.contains("at most 100000"), "{e}");
 }

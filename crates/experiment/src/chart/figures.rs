@@ -1,51 +1,18 @@
-//! From a study's results to its charts (and the fits behind them).
+//! From a study's results to its charts.
 
-use scaling_fit::protocol::{Rules, Run, SeriesFit, fit_series};
+use scaling_fit::Groups;
+use scaling_fit::protocol::SeriesFit;
 
-use super::declare::{Figure, Plot, Study};
-use super::plot::{Chart, Corner, Curve, Mark, Slope};
-use super::runs::Results;
+use super::{Chart, Corner, Curve, Mark, Slope};
+use crate::Results;
+use crate::study::{Figure, Model, Plot, Study};
 
-/// The runs of a study as protocol rows (finished runs only).
-pub fn rows(study: &Study, results: &Results) -> Vec<Run> {
-    let mut v = Vec::new();
-    for (series, done) in study.series.iter().zip(results) {
-        for d in done {
-            if let (Some(s), None) = (&d.summary, &d.failure) {
-                v.push(Run {
-                    series: series.label.clone(),
-                    speed_ratio: s.speed_ratio,
-                    force: s.force,
-                    time: s.time,
-                    weight: s.weight / s.force_unit,
-                });
-            }
-        }
-    }
-    v
-}
-
-/// The protocol's fit of every series of a study.
-pub fn fits(study: &Study, results: &Results, rules: &Rules) -> Vec<SeriesFit> {
-    let r = rows(study, results);
-    study
-        .series
-        .iter()
-        .map(|s| fit_series(&s.label, &r, rules))
-        .collect()
-}
-
-fn unit_names(study: &Study) -> (&'static str, &'static str) {
-    let three = study
-        .series
-        .first()
-        .and_then(|s| s.scenes.first())
-        .is_some_and(|s| s.bed.dimension == 3);
-    if three {
-        ("F_max / (E* D²)", "3D")
-    } else {
-        ("F_max / (K D)", "2D")
-    }
+fn unit_names(study: &Study) -> (String, &'static str) {
+    let dim = if study.three_d() { 3 } else { 2 };
+    (
+        format!("F_max / ({})", Groups::force_unit_name(dim)),
+        if dim == 3 { "3D" } else { "2D" },
+    )
 }
 
 /// Points with ± sd bars (only where an ensemble gives an sd).
@@ -86,8 +53,29 @@ fn anchor(fits: &[SeriesFit], force: bool) -> (f64, f64) {
     (0.1, 0.01)
 }
 
-/// The chart of `figure`.
+/// The chart of `figure` (not [`Plot::Traces`]: see [`trace_panels`]),
+/// from the study's results and the fits of its series, both in the
+/// study's series order.
 pub fn chart(figure: &Figure, study: &Study, results: &Results, fits: &[SeriesFit]) -> Chart {
+    let shown = |label: &str| {
+        figure
+            .series
+            .as_ref()
+            .is_none_or(|l| l.iter().any(|x| x == label))
+    };
+    let picked: Vec<usize> = (0..study.series.len())
+        .filter(|&k| shown(&study.series[k].label))
+        .collect();
+    let fits: Vec<SeriesFit> = picked
+        .iter()
+        .filter_map(|&k| fits.get(k).cloned())
+        .collect();
+    let study = &Study {
+        series: picked.iter().map(|&k| study.series[k].clone()).collect(),
+        ..study.clone()
+    };
+    let results: &Results = &picked.iter().map(|&k| results[k].clone()).collect();
+    let fits = &fits[..];
     let (force_label, dim) = unit_names(study);
     let mut c = Chart {
         title: figure.title.clone(),
@@ -96,7 +84,7 @@ pub fn chart(figure: &Figure, study: &Study, results: &Results, fits: &[SeriesFi
     match figure.plot {
         Plot::Force => {
             c.x_label = "v0 / v_b".into();
-            c.y_label = force_label.into();
+            c.y_label = force_label.clone();
             c.log_x = true;
             c.log_y = true;
             let weights: Vec<f64> = fits
@@ -125,13 +113,15 @@ pub fn chart(figure: &Figure, study: &Study, results: &Results, fits: &[SeriesFi
                 through,
                 colour: 0,
             });
-            if figure.id == "fig4a" {
+            if figure.models.contains(&Model::Shock) {
                 c.slopes.push(Slope {
                     label: "shock (α = 1): slope 1".into(),
                     slope: 1.0,
                     through,
                     colour: 1,
                 });
+            }
+            if figure.models.contains(&Model::Poncelet) {
                 c.slopes.push(Slope {
                     label: "Poncelet: slope 2".into(),
                     slope: 2.0,
@@ -144,7 +134,7 @@ pub fn chart(figure: &Figure, study: &Study, results: &Results, fits: &[SeriesFi
             } else if let Some(p) = fits.first().and_then(|f| f.points.first()) {
                 c.hlines.push((p.weight, "M g".into()));
             }
-            if figure.id == "fig4a"
+            if figure.models.contains(&Model::AddedMass)
                 && let Some(model) = added_mass(study)
             {
                 c.curves.push(model);
@@ -231,9 +221,6 @@ pub fn chart(figure: &Figure, study: &Study, results: &Results, fits: &[SeriesFi
                 else {
                     continue;
                 };
-                if !series.label.starts_with("g = 0.1") {
-                    continue;
-                }
                 let f: Vec<f64> = done
                     .iter()
                     .filter_map(|d| d.summary.as_ref().filter(|_| d.failure.is_none()))
@@ -251,8 +238,10 @@ pub fn chart(figure: &Figure, study: &Study, results: &Results, fits: &[SeriesFi
                 pts.push((density, mean, sd));
             }
             pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-            c.curves
-                .push(curve(&format!("{dim}, g = 0.1, v0 = v_b"), pts.into_iter()));
+            c.curves.push(curve(
+                &format!("{dim}, at each series' top speed"),
+                pts.into_iter(),
+            ));
         }
         Plot::Running => {
             c.x_label = "v0 / v_b (window centre)".into();
@@ -407,7 +396,13 @@ pub fn chart(figure: &Figure, study: &Study, results: &Results, fits: &[SeriesFi
             c.hlines.push((1.0, "no dependence on the bed".into()));
             c.legend = Corner::LowerLeft;
         }
-        Plot::Traces => unreachable!("traces are drawn by `trace_panels`"),
+        // Drawn as panels by `trace_panels`; as one chart: every trace.
+        Plot::Traces => {
+            c = trace_panels(study, results)
+                .into_iter()
+                .next()
+                .unwrap_or_default();
+        }
     }
     c
 }
@@ -424,7 +419,7 @@ pub fn trace_panels(study: &Study, results: &Results) -> Vec<Chart> {
         };
         let scale = s.force_unit / s.f_max_raw;
         let mut c = Chart {
-            title: format!("{} (ended: {:?})", series.label, s.stop),
+            title: format!("{} (ended: {})", series.label, s.stop.name()),
             x_label: "(t − t0) v_b / D".into(),
             y_label: "F / F_max".into(),
             legend: Corner::UpperRight,

@@ -1,4 +1,4 @@
-//! Reading TOML scene and sweep files with errors a person can act on: one
+//! Reading TOML scene and study files with errors a person can act on: one
 //! line, `file:line: what is wrong`, with a "did you mean" hint for a
 //! mistyped field and the line of a field whose value is out of range.
 
@@ -22,7 +22,7 @@ fn quoted(s: &str) -> Vec<&str> {
 
 /// A hint for serde's "unknown field `x`, expected one of `a`, `b`" (and
 /// "unknown variant"): the nearest expected name, if it is close.
-pub(crate) fn hint(message: &str) -> String {
+pub fn hint(message: &str) -> String {
     if !(message.starts_with("unknown field") || message.starts_with("unknown variant")) {
         return String::new();
     }
@@ -30,7 +30,7 @@ pub(crate) fn hint(message: &str) -> String {
     let Some((wrong, expected)) = names.split_first() else {
         return String::new();
     };
-    intruder::suggest::nearest(wrong, expected)
+    super::suggest::nearest(wrong, expected)
         .map(|n| format!(" (did you mean `{n}`?)"))
         .unwrap_or_default()
 }
@@ -45,40 +45,6 @@ pub fn parse<T: DeserializeOwned>(text: &str, path: &Path) -> Result<T, String> 
             .unwrap_or_default();
         format!("{}{at}: {message}{}", path.display(), hint(&message))
     })
-}
-
-/// Takes a top-level `accuracy = "fast" | "balanced" | "precise"` out of a
-/// scene file's `text` (the line is blanked, so line numbers hold) and
-/// returns the preset; with `dt_fraction` also set, the two contradict.
-pub fn take_accuracy(
-    text: &str,
-    path: &Path,
-) -> Result<(String, Option<intruder::accuracy::Accuracy>), String> {
-    let Some(line) = locate(text, "accuracy") else {
-        return Ok((text.to_string(), None));
-    };
-    let raw = text.lines().nth(line - 1).unwrap_or("");
-    let value = raw
-        .split('#')
-        .next()
-        .and_then(|l| l.split_once('='))
-        .map(|(_, v)| v.trim().trim_matches('"'))
-        .unwrap_or("");
-    let preset: intruder::accuracy::Accuracy = value
-        .parse()
-        .map_err(|e| format!("{}:{line}: {e}", path.display()))?;
-    if let Some(d) = locate(text, "dt_fraction") {
-        return Err(format!(
-            "{}:{d}: `dt_fraction` and `accuracy` (line {line}) both set the time step: give one",
-            path.display()
-        ));
-    }
-    let kept: Vec<&str> = text
-        .lines()
-        .enumerate()
-        .map(|(k, l)| if k + 1 == line { "" } else { l })
-        .collect();
-    Ok((kept.join("\n"), Some(preset)))
 }
 
 /// The line where the dotted `field` (e.g. `bed.law.modulus`) is set in a
@@ -128,8 +94,9 @@ pub fn at_field(text: &str, path: &Path, field: &str, message: &str) -> String {
     }
 }
 
-/// Reads, parses and validates a scene file; `prefix` is the table the scene
-/// sits under (`""` for a scene file, `"base"` in a sweep file).
+/// `path:line: message` for a scene's validation error `e`; `prefix` is
+/// the table the scene sits under in the file (`""` for a scene file,
+/// `"base"` in a study file).
 pub fn scene_error(text: &str, path: &Path, prefix: &str, e: &intruder::ImpactError) -> String {
     match e {
         intruder::ImpactError::InvalidParameter { field, .. } => {
@@ -149,26 +116,6 @@ mod tests {
     use super::*;
 
     const SCENE: &str = "dt_fraction = 0.02\n\n[bed]\ngrains = 10\n\n[bed.law]\nmodulus = 785.0 # K\n\n[intruder]\nlaw = { modulus = 1.0 }\nspeed = 2.0\n";
-
-    #[test]
-    fn accuracy_presets_set_the_step_and_refuse_a_second_one() {
-        let p = Path::new("s.toml");
-        let (text, a) = take_accuracy("accuracy = \"fast\"\n[bed]\ngrains = 10\n", p).unwrap();
-        assert_eq!(a, Some(intruder::accuracy::Accuracy::Fast));
-        assert_eq!(
-            text.lines().nth(2),
-            Some("grains = 10"),
-            "line numbers kept"
-        );
-        let e = take_accuracy("accuracy = \"exact\"\n", p).unwrap_err();
-        assert!(e.starts_with("s.toml:1: invalid `accuracy`"), "{e}");
-        let e = take_accuracy("dt_fraction = 0.01\naccuracy = \"fast\"\n", p).unwrap_err();
-        assert!(
-            e.starts_with("s.toml:1: `dt_fraction` and `accuracy`"),
-            "{e}"
-        );
-        assert_eq!(take_accuracy(SCENE, p).unwrap().1, None);
-    }
 
     #[test]
     fn finds_fields_in_tables_and_inline() {

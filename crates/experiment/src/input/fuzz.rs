@@ -1,27 +1,29 @@
-//! Fuzzing the scene and sweep parsers: arbitrary text and mutations of
+//! Fuzzing the scene and study parsers: arbitrary text and mutations of
 //! valid files (byte edits, truncations, insertions, token swaps) must give
 //! a value or a one-line error — never a panic, a hang or an unbounded
-//! allocation (a sweep asking for 10^20 runs is refused before anything is
+//! allocation (a study asking for 10^20 runs is refused before anything is
 //! built).
 //!
 //! CI runs proptest's default number of cases; a long run sets
 //! `PROPTEST_CASES`, e.g. `PROPTEST_CASES=1000000 cargo test --release -p
-//! granimpact fuzz` (the count reached is in the closing note of issue 6).
+//! experiment fuzz`.
 
 use std::path::Path;
 
 use intruder::ImpactSpec;
 use proptest::prelude::*;
 
+use crate::study::{Scale, Study};
+
 fn scene_text() -> String {
-    toml::to_string(&crate::default_scene()).expect("the default scene encodes")
+    toml::to_string(&super::default_scene()).expect("the default scene encodes")
 }
 
 /// A 3D scene with every law block set: Hertz, restitution dashpot, Mindlin
 /// friction with a tangential dashpot, rolling resistance, and an intruder
 /// law, so that mutations reach each law field.
 fn law_scene_text() -> String {
-    let mut spec = crate::default_scene();
+    let mut spec = super::default_scene();
     spec.bed.dimension = 3;
     spec.bed.depth = spec.bed.width;
     spec.intruder.lateral = vec![0.5, 0.5];
@@ -101,20 +103,22 @@ fn mutate(base: &str, edits: &[(f64, u8, u8)], tokens: &[(f64, usize)]) -> Strin
 }
 
 fn check_scene(text: &str) {
-    match crate::scene_file::parse::<ImpactSpec>(text, Path::new("fuzz.toml")) {
-        Ok(spec) => {
-            if let Err(e) = spec.validate() {
-                let msg = crate::scene_file::scene_error(text, Path::new("fuzz.toml"), "", &e);
-                assert!(!msg.contains('\n'), "{msg}");
-            }
-        }
-        Err(msg) => assert!(!msg.contains('\n'), "{msg}"),
+    if let Err(e) = super::scene_from_text(text, Path::new("fuzz.toml")) {
+        let msg = e.to_string();
+        assert!(!msg.contains('\n'), "{msg}");
     }
 }
 
+fn parse_sweep(text: &str) -> Result<Vec<ImpactSpec>, String> {
+    Study::from_text(text, Path::new("sweep.toml"), Scale::Full)
+        .map(|s| s.scenes().cloned().collect())
+        .map_err(|e| e.to_string())
+}
+
 fn check_sweep(text: &str) {
-    if let Ok(scenes) = crate::sweep::parse_sweep(text) {
-        assert!(scenes.len() <= 100_000);
+    match parse_sweep(text) {
+        Ok(scenes) => assert!(scenes.len() <= 100_000),
+        Err(msg) => assert!(!msg.contains('\n'), "{msg}"),
     }
 }
 
@@ -157,10 +161,8 @@ proptest! {
 #[test]
 fn the_unmutated_files_parse() {
     check_scene(&scene_text());
-    let law: ImpactSpec =
-        crate::scene_file::parse(&law_scene_text(), Path::new("laws.toml")).unwrap();
-    law.validate().unwrap();
-    let scenes = crate::sweep::parse_sweep(&sweep_text()).unwrap();
+    super::scene_from_text(&law_scene_text(), Path::new("laws.toml")).unwrap();
+    let scenes = parse_sweep(&sweep_text()).unwrap();
     // 2 speeds × 2 μ × 2 γ_n × 2 D.
     assert_eq!(scenes.len(), 16);
 }
@@ -172,6 +174,6 @@ fn a_sweep_of_too_many_runs_is_refused_before_it_is_built() {
         vec!["0.01"; 100].join(", "),
         vec!["4.0"; 100].join(", ")
     );
-    let e = crate::sweep::parse_sweep(&text).unwrap_err();
+    let e = parse_sweep(&text).unwrap_err();
     assert!(e.contains("100000000 runs") && e.contains("at most"), "{e}");
 }

@@ -1,6 +1,5 @@
-//! Drawing: one chart type (points with error bars, lines, reference slopes
-//! and markers, on log or linear axes) written as SVG and PNG with the
-//! embedded DejaVu Sans (no system font libraries).
+//! Drawing a [`Chart`] as SVG and PNG with the embedded DejaVu Sans (no
+//! system font libraries).
 
 use std::path::Path;
 
@@ -8,8 +7,11 @@ use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
+use super::{Chart, Corner};
+use crate::error::Error;
+
 /// The embedded font (DejaVu Sans, Bitstream Vera license: see
-/// `xtask/assets/DejaVuSans-LICENSE.txt`).
+/// `crates/experiment/assets/DejaVuSans-LICENSE.txt`).
 static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 
 /// Registers the embedded font as "sans-serif" (once per process).
@@ -20,89 +22,6 @@ pub fn register_font() -> Result<(), String> {
             .map_err(|_| "the embedded font does not parse".to_string())
     })
     .clone()
-}
-
-/// A series of points (with optional vertical error bars) or a line.
-#[derive(Clone, Debug, Default)]
-pub struct Curve {
-    /// Legend entry.
-    pub label: String,
-    /// `(x, y)`.
-    pub points: Vec<(f64, f64)>,
-    /// Per point `(low, high)` (empty: none).
-    pub errors: Vec<(f64, f64)>,
-    /// Drawn as a line instead of markers.
-    pub line: bool,
-    /// A horizontal plateau drawn dotted in the curve's colour (e.g. its
-    /// series' `M g`), without a legend entry.
-    pub plateau: Option<f64>,
-}
-
-/// A reference power law `y = y0 (x/x0)^slope`, dashed.
-#[derive(Clone, Debug)]
-pub struct Slope {
-    /// Legend entry.
-    pub label: String,
-    /// The exponent.
-    pub slope: f64,
-    /// A point it passes through.
-    pub through: (f64, f64),
-    /// Colour index into the reference palette.
-    pub colour: usize,
-}
-
-/// A labelled marker (e.g. a peak on a trace).
-#[derive(Clone, Debug)]
-pub struct Mark {
-    /// Where.
-    pub at: (f64, f64),
-    /// Legend entry (marks with equal labels share one).
-    pub label: String,
-    /// Filled triangle (true) or hollow circle (false).
-    pub filled: bool,
-}
-
-/// A chart.
-#[derive(Clone, Debug, Default)]
-pub struct Chart {
-    /// Title above the plot.
-    pub title: String,
-    /// Axis labels (with units or dimensionless groups).
-    pub x_label: String,
-    /// ….
-    pub y_label: String,
-    /// Log axes.
-    pub log_x: bool,
-    /// ….
-    pub log_y: bool,
-    /// Data.
-    pub curves: Vec<Curve>,
-    /// Reference slopes.
-    pub slopes: Vec<Slope>,
-    /// Markers.
-    pub marks: Vec<Mark>,
-    /// Horizontal reference lines `(y, label)`.
-    pub hlines: Vec<(f64, String)>,
-    /// Vertical reference lines `(x, label)`.
-    pub vlines: Vec<(f64, String)>,
-    /// Where the legend goes.
-    pub legend: Corner,
-    /// A fixed y range (error bars beyond it are cut at the frame).
-    pub y_range: Option<(f64, f64)>,
-}
-
-/// A legend position.
-#[derive(Copy, Clone, Debug, Default)]
-pub enum Corner {
-    /// Upper left (the default: rising data).
-    #[default]
-    UpperLeft,
-    /// Lower left (falling data).
-    LowerLeft,
-    /// Upper right.
-    UpperRight,
-    /// Lower right.
-    LowerRight,
 }
 
 const DATA: [RGBColor; 8] = [
@@ -175,13 +94,39 @@ fn tick(v: f64, log: bool) -> String {
 }
 
 /// Writes `stem.svg` and `stem.png`.
-pub fn draw(chart: &Chart, stem: &Path) -> Result<(), String> {
+pub fn draw(chart: &Chart, stem: &Path) -> Result<(), Error> {
     draw_grid(std::slice::from_ref(chart), 1, stem)
 }
 
 /// Writes `charts` as panels, `columns` per row, into `stem.svg` and
-/// `stem.png`.
-pub fn draw_grid(charts: &[Chart], columns: usize, stem: &Path) -> Result<(), String> {
+/// `stem.png`, each drawn under a temporary name and renamed into place.
+pub fn draw_grid(charts: &[Chart], columns: usize, stem: &Path) -> Result<(), Error> {
+    let name = stem
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = |ext: &str| stem.with_file_name(format!(".{name}.tmp-{}.{ext}", std::process::id()));
+    let (svg, png) = (tmp("svg"), tmp("png"));
+    if let Some(dir) = stem.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| Error::Draw(format!("{}: {e}", dir.display())))?;
+    }
+    let drawn = grid(charts, columns, &svg, &png).map_err(Error::Draw);
+    let moved = drawn.and_then(|()| {
+        for (from, ext) in [(&svg, "svg"), (&png, "png")] {
+            let to = stem.with_extension(ext);
+            std::fs::rename(from, &to)
+                .map_err(|e| Error::Draw(format!("{}: {e}", to.display())))?;
+        }
+        Ok(())
+    });
+    if moved.is_err() {
+        let _ = std::fs::remove_file(&svg);
+        let _ = std::fs::remove_file(&png);
+    }
+    moved
+}
+
+fn grid(charts: &[Chart], columns: usize, svg: &Path, png: &Path) -> Result<(), String> {
     register_font()?;
     let columns = columns.clamp(1, charts.len().max(1));
     let rows = charts.len().div_ceil(columns).max(1);
@@ -189,10 +134,8 @@ pub fn draw_grid(charts: &[Chart], columns: usize, stem: &Path) -> Result<(), St
         900 * columns as u32 * 3 / (2 + columns as u32),
         640 * rows as u32 * 3 / (2 + rows as u32),
     );
-    let svg = stem.with_extension("svg");
-    let png = stem.with_extension("png");
     {
-        let root = SVGBackend::new(&svg, size).into_drawing_area();
+        let root = SVGBackend::new(svg, size).into_drawing_area();
         root.fill(&WHITE).map_err(|e| format!("{e:?}"))?;
         for (area, chart) in root.split_evenly((rows, columns)).into_iter().zip(charts) {
             on(area, chart)?;
@@ -200,7 +143,7 @@ pub fn draw_grid(charts: &[Chart], columns: usize, stem: &Path) -> Result<(), St
         root.present().map_err(|e| format!("{e:?}"))?;
     }
     {
-        let root = BitMapBackend::new(&png, size).into_drawing_area();
+        let root = BitMapBackend::new(png, size).into_drawing_area();
         root.fill(&WHITE).map_err(|e| format!("{e:?}"))?;
         for (area, chart) in root.split_evenly((rows, columns)).into_iter().zip(charts) {
             on(area, chart)?;

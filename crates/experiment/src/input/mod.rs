@@ -1,0 +1,222 @@
+//! Scene files (TOML) and what they start from.
+//!
+//! A scene file changes only the fields it gives: it is laid over the
+//! embedded default scene ([`default_scene`], the paper's Fig. 3a at
+//! `v0/v_b = 0.1`) table by table, so a file holding only
+//!
+//! ```toml
+//! [intruder]
+//! diameter = 14.0
+//! ```
+//!
+//! is a whole scene. `accuracy = "fast" | "balanced" | "precise"` is a
+//! field of the file (not of the scene): it sets the time step and the
+//! active region ([`intruder::accuracy`]), and contradicts a `dt_fraction`
+//! given beside it. Every error is one line, `file:line: what is wrong`.
+//!
+//! ```
+//! let dir = std::env::temp_dir().join(format!("experiment-doc-scene-{}", std::process::id()));
+//! std::fs::create_dir_all(&dir).unwrap();
+//! let path = dir.join("scene.toml");
+//! std::fs::write(&path, "accuracy = \"balanced\"\n[intruder]\ndiameter = 14.0\n").unwrap();
+//! let scene = experiment::input::read_scene(Some(&path)).unwrap();
+//! assert_eq!(scene.intruder.diameter, 14.0);
+//! assert_eq!(scene.dt_fraction, 1.0 / 100.0);
+//! assert_eq!(scene.bed, experiment::input::default_scene().bed);
+//! std::fs::write(&path, "[intruder]\ndiamter = 14.0\n").unwrap();
+//! let e = experiment::input::read_scene(Some(&path)).unwrap_err().to_string();
+//! assert!(e.ends_with("scene.toml:2: unknown field `diamter`, expected one of `diameter`, `density`, `speed`, `lateral`, `gap`, `law` (did you mean `diameter`?)"), "{e}");
+//! ```
+
+#[cfg(test)]
+mod fuzz;
+pub mod suggest;
+pub mod toml_file;
+
+use std::path::Path;
+
+use intruder::ImpactSpec;
+use intruder::accuracy::Accuracy;
+
+use crate::error::Error;
+
+/// The embedded default scene: the paper's Fig. 3a (2D, D = 7, d = 1,
+/// σ_g = 1, K = 785, σ_i = 4, g = 0.1, μ = 0, α = 1) at `v0/v_b = 0.1` on a
+/// 10,000-disk bed.
+pub fn default_scene() -> ImpactSpec {
+    ImpactSpec::paper_fig3a(10_000, 0.1)
+}
+
+/// A scene as a TOML table.
+pub fn scene_table(spec: &ImpactSpec) -> toml::Table {
+    toml::Table::try_from(spec).expect("a scene always encodes")
+}
+
+/// `over` laid onto `into`: tables merge field by field, anything else
+/// replaces.
+pub fn merge(into: &mut toml::Table, over: &toml::Table) {
+    for (k, v) in over {
+        match (into.get_mut(k), v) {
+            (Some(toml::Value::Table(a)), toml::Value::Table(b)) => merge(a, b),
+            _ => {
+                into.insert(k.clone(), v.clone());
+            }
+        }
+    }
+}
+
+/// The 1-based line of the first key named `name` in `text` (for errors
+/// that name a field but not where it is).
+fn line_of_key(text: &str, name: &str) -> Option<usize> {
+    text.lines()
+        .position(|raw| {
+            let line = raw.split('#').next().unwrap_or("");
+            line.split([',', '{']).any(|part| {
+                part.split_once('=').is_some_and(|(k, _)| {
+                    k.trim().trim_matches('"').rsplit('.').next() == Some(name)
+                })
+            })
+        })
+        .map(|k| k + 1)
+}
+
+/// The scene `over` describes, laid over `start`; `text` and `path` are the
+/// file's, and `prefix` the table it sits under there (`""` or `"base"`),
+/// for the error lines. Not validated.
+pub fn scene_over(
+    start: &ImpactSpec,
+    over: &toml::Table,
+    text: &str,
+    path: &Path,
+    prefix: &str,
+) -> Result<ImpactSpec, Error> {
+    let mut table = scene_table(start);
+    merge(&mut table, over);
+    toml::Value::Table(table)
+        .try_into()
+        .map_err(|e: toml::de::Error| {
+            let message = e.message().trim().replace('\n', " ");
+            let at = toml_file::hint(&message);
+            let line = message
+                .split('`')
+                .nth(1)
+                .and_then(|name| line_of_key(text, name))
+                .map(|l| format!(":{l}"))
+                .unwrap_or_default();
+            let table = if prefix.is_empty() {
+                String::new()
+            } else {
+                format!(" [{prefix}]:")
+            };
+            Error::Input(format!("{}{line}:{table} {message}{at}", path.display()))
+        })
+}
+
+/// Reads a scene file (or, with `None`, the embedded default): laid over
+/// the default, the `accuracy` preset applied, every field checked, and a
+/// bed file named relative to the scene file.
+pub fn read_scene(path: Option<&Path>) -> Result<ImpactSpec, Error> {
+    let Some(path) = path else {
+        return Ok(default_scene());
+    };
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::Input(format!("{}: {e}", path.display())))?;
+    let mut spec = scene_from_text(&text, path)?;
+    if let Some(file) = &spec.bed.file
+        && Path::new(file).is_relative()
+    {
+        let dir = path.parent().unwrap_or(Path::new("."));
+        spec.bed.file = Some(dir.join(file).display().to_string());
+    }
+    Ok(spec)
+}
+
+/// The scene of a scene file's `text` (`path` names it in errors): laid
+/// over the default, the `accuracy` preset applied, every field checked.
+pub fn scene_from_text(text: &str, path: &Path) -> Result<ImpactSpec, Error> {
+    let mut table: toml::Table = toml_file::parse(text, path).map_err(Error::Input)?;
+    let accuracy = take_accuracy(&mut table, text, path)?;
+    let mut spec = scene_over(&default_scene(), &table, text, path, "")?;
+    if let Some(a) = accuracy {
+        a.apply(&mut spec);
+    }
+    spec.validate()
+        .map_err(|e| Error::Input(toml_file::scene_error(text, path, "", &e)))?;
+    Ok(spec)
+}
+
+/// Takes the file's `accuracy` field out of `table` (it is not a scene
+/// field); with `dt_fraction` also given, the two contradict.
+pub fn take_accuracy(
+    table: &mut toml::Table,
+    text: &str,
+    path: &Path,
+) -> Result<Option<Accuracy>, Error> {
+    let Some(value) = table.remove("accuracy") else {
+        return Ok(None);
+    };
+    let line = toml_file::locate(text, "accuracy").unwrap_or(1);
+    let at = format!("{}:{line}", path.display());
+    let name = value.as_str().ok_or_else(|| {
+        Error::Input(format!(
+            "{at}: invalid `accuracy` = {value}: must be \"fast\", \"balanced\" or \"precise\""
+        ))
+    })?;
+    let preset: Accuracy = name
+        .parse()
+        .map_err(|e| Error::Input(format!("{at}: {e}")))?;
+    if table.contains_key("dt_fraction") {
+        let d = toml_file::locate(text, "dt_fraction").unwrap_or(line);
+        return Err(Error::Input(format!(
+            "{}:{d}: `dt_fraction` and `accuracy` (line {line}) both set the time step: give one",
+            path.display()
+        )));
+    }
+    Ok(Some(preset))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn read(text: &str) -> Result<ImpactSpec, String> {
+        let dir = std::env::temp_dir().join(format!("experiment-input-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join(format!(
+            "s{}.toml",
+            crate::input::suggest::edit_distance(text, "")
+        ));
+        std::fs::write(&path, text).unwrap();
+        read_scene(Some(&path)).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn a_scene_file_starts_from_the_default() {
+        let s = read("[intruder]\nspeed = 2.0\n").unwrap();
+        let mut expected = default_scene();
+        expected.intruder.speed = 2.0;
+        assert_eq!(s, expected);
+    }
+
+    #[test]
+    fn accuracy_presets_set_the_step_and_refuse_a_second_one() {
+        let s = read("accuracy = \"fast\"\n[bed]\ngrains = 10\n").unwrap();
+        assert_eq!(s.dt_fraction, 1.0 / 20.0);
+        let e = read("accuracy = \"exact\"\n").unwrap_err();
+        assert!(e.contains(".toml:1: invalid `accuracy`"), "{e}");
+        let e = read("dt_fraction = 0.01\naccuracy = \"fast\"\n").unwrap_err();
+        assert!(
+            e.contains(".toml:1: `dt_fraction` and `accuracy` (line 2)"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn an_out_of_range_field_names_its_line() {
+        let e = read("[bed]\ngrains = 10\n\n[intruder]\nspeed = -1.0\n").unwrap_err();
+        assert!(
+            e.contains(".toml:5: invalid scene parameter `intruder.speed`"),
+            "{e}"
+        );
+    }
+}

@@ -1,0 +1,3 @@
+//! The experiment layer's tests, in one binary (one link).
+
+mod suite;
