@@ -21,6 +21,13 @@
 //! ([`BedError::NotStatic`]), or relaxed (damped, the drag released, then
 //! verified) when the spec says `relax = true`.
 //!
+//! **Beds from other codes, taken as they are.** With `check = "as-is"`
+//! ([`FileCheck::AsIs`]) the bed is neither relaxed nor refused when it is
+//! not static: its positions and velocities are used exactly as the file
+//! holds them (only overlaps above `max_overlap` are still refused), so an
+//! impact can be compared number for number with the code that wrote the
+//! file. Its static numbers are in its metrics, for the caller to show.
+//!
 //! **Frictional beds.** Data files carry no tangential contact history, so
 //! the springs of a frictional bed start at zero: grains a friction force
 //! held in place are out of balance at the first step, the force residual
@@ -34,6 +41,7 @@
 use std::path::Path;
 
 use dem_core::{Parallelism, Space};
+use serde::{Deserialize, Serialize};
 
 use crate::error::{BedError, file_error, invalid, io_error};
 use crate::generate::container;
@@ -41,6 +49,26 @@ use crate::lammps::DataFile;
 use crate::settle::{Progress, Start, finish_with};
 use crate::spec::BedSpec;
 use crate::{Bed, fnv1a64};
+
+/// How a file bed is checked (`[bed] check`).
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FileCheck {
+    /// Static by the protocol's criterion, else refused (or relaxed with
+    /// `relax = true`).
+    #[default]
+    Static,
+    /// Taken as the file holds it: positions and velocities, no relax, not
+    /// refused for motion (the caller warns with its static numbers).
+    AsIs,
+}
+
+impl FileCheck {
+    /// Whether it is the default, [`FileCheck::Static`].
+    pub fn is_static(&self) -> bool {
+        *self == FileCheck::Static
+    }
+}
 
 /// Reads the bed of `spec` (whose `file` names it) from the data file at
 /// `path` (the caller resolves `spec.file`, e.g. against the scene's
@@ -88,6 +116,7 @@ pub fn read_lammps_bed<S: Space>(
             domain,
             max_overlap,
             relax: spec.relax,
+            as_is: !spec.check.is_static(),
         },
         parallelism,
         &mut progress,

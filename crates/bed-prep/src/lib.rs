@@ -33,7 +33,7 @@ use dem_core::{Domain, Particles, SavedHistory, Space};
 pub use cache::{BedCache, Origin, cache_key, fnv1a64};
 pub use error::BedError;
 pub use file::{FORMAT_VERSION, Metadata};
-pub use from_file::read_lammps_bed;
+pub use from_file::{FileCheck, read_lammps_bed};
 pub use metrics::{BedMetrics, StressSample};
 pub use settle::{Phase, Progress, contact_time, settle};
 pub use spec::{BedSpec, Placement, Preparation, Protocol, Sides, SizeDistribution};

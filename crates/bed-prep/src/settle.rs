@@ -127,6 +127,7 @@ fn settle_with<S: Space>(
                 domain: made.domain,
                 max_overlap: 1.0,
                 relax: true,
+                as_is: false,
             },
             parallelism,
             progress,
@@ -154,12 +155,14 @@ pub(crate) enum Start<S: Space> {
     /// Grains read from elsewhere, meant to be at rest under the spec's
     /// gravity: overlaps above `max_overlap` (of the smaller diameter) are
     /// refused; then, if they are not static, damped, released and verified
-    /// when `relax`, else refused with their numbers.
+    /// when `relax`, else refused with their numbers; `as_is` takes them
+    /// as they are, moving or not.
     Given {
         particles: Particles<S>,
         domain: Domain<S>,
         max_overlap: f64,
         relax: bool,
+        as_is: bool,
     },
     /// Copies of a settled periodic bed ([`crate::tile`]): verified at once
     /// (the static criterion at `verify_checks` consecutive checks within
@@ -263,14 +266,15 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
             domain,
             max_overlap,
             relax,
-        } => (particles, domain, Some((max_overlap, relax)), None),
+            as_is,
+        } => (particles, domain, Some((max_overlap, relax, as_is)), None),
         // Tiled grains sit where a settled bed put them: as a given bed
         // whose overlaps are its parent's, with its springs.
         Start::Tiled {
             particles,
             domain,
             history,
-        } => (particles, domain, Some((1.0, true)), Some(history)),
+        } => (particles, domain, Some((1.0, true, false)), Some(history)),
     };
     let tiled = history.is_some();
     let n = particles.len() as f64;
@@ -317,7 +321,7 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
         .with_gravity(down::<S>(g_prep))
         .with_skin(0.1 * d_min)
         .with_parallelism(parallelism);
-    if let Some((max_overlap, _)) = given {
+    if let Some((max_overlap, _, _)) = given {
         // A given bed's overlaps are checked below, against the scene's
         // limit and with the pair named; the engine's own guard must not
         // stop it first.
@@ -395,9 +399,9 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
                 return Ok(finished(sim, spec, run.steps, dt));
             }
         }
-        Some((max_overlap, relax)) => {
+        Some((max_overlap, relax, as_is)) => {
             check_overlaps(&sim, max_overlap)?;
-            if holds(&sim, spec.gravity, 1.0) {
+            if as_is || holds(&sim, spec.gravity, 1.0) {
                 return Ok(finished(sim, spec, 0, dt));
             }
             if !relax {

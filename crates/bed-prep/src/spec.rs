@@ -260,6 +260,14 @@ pub struct BedSpec {
     /// verified with the protocol's static criterion) instead of refusing it.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub relax: bool,
+    /// How a `file` bed is checked before an impact
+    /// ([`crate::from_file::FileCheck`]): static by the protocol's
+    /// criterion (the default), or taken as it is.
+    #[serde(
+        default,
+        skip_serializing_if = "crate::from_file::FileCheck::is_static"
+    )]
+    pub check: crate::from_file::FileCheck,
     /// FNV-1a-64 of the `file`'s bytes, recorded when it is read; a spec
     /// that gives one refuses a file that has changed since.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -345,6 +353,7 @@ impl BedSpec {
             file: None,
             floor: None,
             relax: false,
+            check: Default::default(),
             file_fnv: None,
         }
     }
@@ -389,6 +398,7 @@ impl BedSpec {
             file: None,
             floor: None,
             relax: false,
+            check: Default::default(),
             file_fnv: None,
         }
     }
@@ -399,6 +409,13 @@ impl BedSpec {
             return Err(invalid("dimension", self.dimension, "2 or 3"));
         }
         if self.file.is_some() {
+            if self.relax && !self.check.is_static() {
+                return Err(invalid(
+                    "relax",
+                    "true",
+                    "absent with `check = \"as-is\"` (a bed taken as it is is not relaxed)",
+                ));
+            }
             // The grains and the box come from the file; what is given here
             // must match it (checked when it is read).
             if self.sizes != SizeDistribution::default() {
@@ -433,6 +450,13 @@ impl BedSpec {
             }
             if self.relax {
                 return Err(invalid("relax", "true", "absent unless `file` is given"));
+            }
+            if !self.check.is_static() {
+                return Err(invalid(
+                    "check",
+                    "\"as-is\"",
+                    "absent unless `file` is given",
+                ));
             }
             if self.file_fnv.is_some() {
                 return Err(invalid(

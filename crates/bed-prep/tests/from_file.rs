@@ -231,6 +231,72 @@ fn a_bed_that_is_not_static_is_refused_with_its_numbers_or_relaxed() {
     let _ = std::fs::remove_dir_all(dir);
 }
 
+/// A bed from another code, moving (every grain given a velocity), taken
+/// as the file holds it: not refused, not relaxed, its velocities and
+/// positions kept exactly, its motion in its metrics.
+#[test]
+fn a_moving_bed_is_taken_as_it_is_when_asked() {
+    let dir = tempdir("as-is");
+    let bed = settled_2d();
+    let path = dir.join("bed.data");
+    let mut d = data_of(&bed, [0.0; 3]);
+    let g: f64 = bed.spec.gravity;
+    for (k, a) in d.atoms.iter_mut().enumerate() {
+        a.v[0] = 0.05 * g.sqrt() * ((k % 7) as f64 - 3.0);
+        a.v[1] = 0.02 * g.sqrt();
+    }
+    d.write(&path).unwrap();
+    let spec = file_spec(&bed.spec, &path);
+    assert!(matches!(
+        read::<Dim2>(&spec, &path),
+        Err(BedError::NotStatic(_))
+    ));
+    let as_is = BedSpec {
+        check: bed_prep::FileCheck::AsIs,
+        ..spec.clone()
+    };
+    let taken = read::<Dim2>(&as_is, &path).unwrap();
+    assert_eq!(taken.metrics.steps, 0, "no relax");
+    assert!(taken.metrics.max_speed > 10.0 * bed.spec.protocol.speed_threshold);
+    // Ids follow the file's atom ids (sorted), whatever order the engine
+    // keeps the grains in.
+    let mut atoms = DataFile::parse(&std::fs::read_to_string(&path).unwrap(), &path)
+        .unwrap()
+        .atoms;
+    atoms.sort_by_key(|a| a.id);
+    for (id, a) in atoms.iter().enumerate() {
+        let i = taken.particles.index_of(id as u32).unwrap();
+        let v = taken.particles.velocities()[i];
+        assert_eq!(
+            [Dim2::component(&v, 0), Dim2::component(&v, 1)],
+            [a.v[0], a.v[1]]
+        );
+    }
+    // `relax` and `as-is` contradict; `as-is` needs a file.
+    let both = BedSpec {
+        relax: true,
+        ..as_is.clone()
+    };
+    assert!(
+        read::<Dim2>(&both, &path)
+            .unwrap_err()
+            .to_string()
+            .contains("as-is")
+    );
+    let generated = BedSpec {
+        check: bed_prep::FileCheck::AsIs,
+        ..bed.spec.clone()
+    };
+    assert!(
+        generated
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("`check`")
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
+
 #[test]
 fn a_frictional_3d_bed_needs_a_short_relax_after_reading() {
     // The tangential springs are lost in the file: report what that does.

@@ -202,6 +202,14 @@ fn run_with(
     snaps: Option<intruder::Snapshots<'_>>,
 ) -> Result<ImpactRecord, intruder::ImpactError> {
     announce_bed(spec);
+    if spec.bed.file.is_some() && !spec.bed.check.is_static() {
+        let cache = BedCache::default_location();
+        let (_, metrics) = experiment::prepare_bed(spec, &cache, par, progress_line)
+            .map_err(intruder::ImpactError::from)?;
+        if let Some(w) = experiment::as_is_warning(&spec.bed, &metrics) {
+            eprintln!("granimpact: warning: {w}");
+        }
+    }
     experiment::run_scene_with(
         spec,
         &BedCache::default_location(),

@@ -481,8 +481,15 @@ fn a_killed_sweep_resumes_to_the_same_table() {
         .stderr(std::process::Stdio::null())
         .spawn()
         .unwrap();
+    // The store keeps each code version's runs in a folder of their own.
+    let version_dir = |d: &std::path::Path| {
+        std::fs::read_dir(d)
+            .ok()
+            .and_then(|mut r| r.find_map(|e| e.ok().map(|e| e.path()).filter(|p| p.is_dir())))
+    };
     let runs = dir.join("killed/runs");
     let finished = |d: &std::path::Path| {
+        let Some(d) = version_dir(d) else { return 0 };
         std::fs::read_dir(d).map_or(0, |r| {
             r.filter_map(Result::ok)
                 .filter(|e| {
@@ -508,7 +515,7 @@ fn a_killed_sweep_resumes_to_the_same_table() {
     assert!(!dir.join("killed/results.csv").exists());
 
     // A run file from another code version must be redone, not reused.
-    let first = std::fs::read_dir(&runs)
+    let first = std::fs::read_dir(version_dir(&runs).unwrap())
         .unwrap()
         .filter_map(Result::ok)
         .map(|e| e.path())
@@ -527,9 +534,16 @@ fn a_killed_sweep_resumes_to_the_same_table() {
         "{}",
         text(&resumed)
     );
+    // The same table, but for the runs' own wall times (the last column).
+    let without_wall = |t: &str| {
+        t.lines()
+            .map(|l| l.rsplit_once(',').map_or(l, |x| x.0).to_string())
+            .collect::<Vec<_>>()
+    };
+    assert!(reference.lines().next().unwrap().ends_with(",wall_seconds"));
     assert_eq!(
-        std::fs::read_to_string(dir.join("killed/results.csv")).unwrap(),
-        reference
+        without_wall(&std::fs::read_to_string(dir.join("killed/results.csv")).unwrap()),
+        without_wall(&reference)
     );
     let _ = std::fs::remove_dir_all(dir);
 }

@@ -45,7 +45,9 @@ mod whole;
 
 pub use batch::{Batch, Outcome, Progress, Shard};
 pub use error::Error;
-pub use run::{bed_of, prepare_bed, run_scene, run_scene_with, scene_hash};
+pub use run::{
+    as_is_warning, bed_of, prepare_bed, run_scene, run_scene_on, run_scene_with, scene_hash,
+};
 pub use store::{RunStore, RunSummary, Trace};
 pub use whole::{Done, Options, draw_figures, run_study, run_study_with_beds, write_study};
 

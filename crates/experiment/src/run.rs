@@ -7,7 +7,7 @@
 //! xtask tools all run a scene the same way, and this file is part of the
 //! code version ([`crate::CODE_VERSION`]).
 
-use bed_prep::{Bed, BedCache, BedError, Origin, Progress};
+use bed_prep::{Bed, BedCache, BedError, BedMetrics, BedSpec, Origin, Progress};
 use dem_core::{Dim2, Dim3, Parallelism, Space};
 use intruder::{ImpactError, ImpactRecord, ImpactSpec, Snapshots, run_impact_with};
 
@@ -30,18 +30,46 @@ pub fn bed_of<S: Space>(
 }
 
 /// Makes (or finds) the bed of `spec` in `cache`, in its own dimension,
-/// without running anything: how it was had.
+/// without running anything: how it was had, and its metrics.
 pub fn prepare_bed(
     spec: &ImpactSpec,
     cache: &BedCache,
     parallelism: Parallelism,
     progress: impl FnMut(&Progress),
-) -> Result<Origin, BedError> {
+) -> Result<(Origin, BedMetrics), BedError> {
     if spec.bed.dimension == 2 {
-        bed_of::<Dim2>(spec, cache, parallelism, progress).map(|(_, o)| o)
+        bed_of::<Dim2>(spec, cache, parallelism, progress).map(|(b, o)| (o, b.metrics))
     } else {
-        bed_of::<Dim3>(spec, cache, parallelism, progress).map(|(_, o)| o)
+        bed_of::<Dim3>(spec, cache, parallelism, progress).map(|(b, o)| (o, b.metrics))
     }
+}
+
+/// The warning a bed taken as it is (`[bed] check = "as-is"`) runs with:
+/// its static numbers against the protocol's limits. `None` for any other
+/// bed.
+pub fn as_is_warning(bed: &BedSpec, m: &BedMetrics) -> Option<String> {
+    if bed.check.is_static() {
+        return None;
+    }
+    let p = &bed.protocol;
+    let static_now = m.kinetic_per_grain < p.kinetic_threshold
+        && m.max_speed < p.rattler_speed_threshold
+        && m.force_residual < p.force_threshold;
+    Some(format!(
+        "the bed from {} is taken as it is (`check = \"as-is\"`: positions and velocities as in the file, no relax): kinetic energy {:.2e} m g d per grain (static limit {:.0e}), max speed {:.2e} sqrt(g d) ({:.0e}), force residual {:.2e} ({:.0e}); {}",
+        bed.file.as_deref().unwrap_or("?"),
+        m.kinetic_per_grain,
+        p.kinetic_threshold,
+        m.max_speed,
+        p.rattler_speed_threshold,
+        m.force_residual,
+        p.force_threshold,
+        if static_now {
+            "static by the protocol's criterion"
+        } else {
+            "not static by the protocol's criterion: the impact starts from a moving bed"
+        }
+    ))
 }
 
 /// Runs `spec` in its own dimension, on its bed (see [`bed_of`]). A file

@@ -52,12 +52,52 @@ pub fn scene_table(spec: &ImpactSpec) -> toml::Table {
     toml::Table::try_from(spec).expect("a scene always encodes")
 }
 
+/// Choices that make other fields of their table meaningless: when `over`
+/// sets the choice (table name, key) to a new value, the fields listed are
+/// dropped from `into` unless `over` gives them too, so that a file turning
+/// the default law into Hertz–Mindlin, or the default bed into a file bed,
+/// does not inherit the default's numbers for the options it left.
+const CHOICES: [(&str, &str, &[&str]); 3] = [
+    ("law", "damping", &["gamma_n", "restitution"]),
+    (
+        "law",
+        "tangential",
+        &[
+            "stiffness_ratio",
+            "gamma_t",
+            "poisson",
+            "tangential_damping",
+        ],
+    ),
+    (
+        "bed",
+        "file",
+        &["grains", "width", "depth", "sizes", "placement"],
+    ),
+];
+
 /// `over` laid onto `into`: tables merge field by field, anything else
-/// replaces.
+/// replaces (see [`CHOICES`] for the fields a changed choice drops).
 pub fn merge(into: &mut toml::Table, over: &toml::Table) {
+    merge_in("", into, over);
+}
+
+fn merge_in(table: &str, into: &mut toml::Table, over: &toml::Table) {
+    for (name, key, dependents) in CHOICES {
+        if name == table
+            && let Some(v) = over.get(key)
+            && into.get(key) != Some(v)
+        {
+            for d in dependents {
+                if !over.contains_key(*d) {
+                    into.remove(*d);
+                }
+            }
+        }
+    }
     for (k, v) in over {
         match (into.get_mut(k), v) {
-            (Some(toml::Value::Table(a)), toml::Value::Table(b)) => merge(a, b),
+            (Some(toml::Value::Table(a)), toml::Value::Table(b)) => merge_in(k, a, b),
             _ => {
                 into.insert(k.clone(), v.clone());
             }
@@ -196,6 +236,25 @@ mod tests {
         let mut expected = default_scene();
         expected.intruder.speed = 2.0;
         assert_eq!(s, expected);
+    }
+
+    #[test]
+    fn a_changed_choice_drops_the_defaults_it_makes_meaningless() {
+        // The default law is viscous (γ_n set): a restitution law must not
+        // inherit γ_n; a file bed must not inherit the default's count.
+        let s = read("[bed]\ndimension = 3\ndepth = 20.0\n[bed.law]\nmodulus = 1e4\nalpha = 1.5\ndamping = \"restitution\"\nrestitution = 0.5\n[intruder]\nlateral = [0.5, 0.5]\n").unwrap();
+        assert_eq!(s.bed.law.gamma_n, 0.0);
+        assert_eq!(s.bed.law.restitution, Some(0.5));
+        let mut t = scene_table(&default_scene());
+        let over: toml::Table = toml::from_str("[bed]\nfile = \"x.data\"\n").unwrap();
+        merge(&mut t, &over);
+        let bed = t["bed"].as_table().unwrap();
+        assert!(!bed.contains_key("grains") && !bed.contains_key("width"));
+        // The same value is no change: nothing is dropped.
+        let mut t = scene_table(&default_scene());
+        let over: toml::Table = toml::from_str("[bed.law]\ndamping = \"viscous\"\n").unwrap();
+        merge(&mut t, &over);
+        assert!(t["bed"]["law"].as_table().unwrap().contains_key("gamma_n"));
     }
 
     #[test]

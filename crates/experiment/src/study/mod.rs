@@ -12,14 +12,14 @@
 //! use experiment::study::{Scale, Study};
 //! let text = r#"
 //! name = "mine"
+//! positions = [0.3, 0.7]
+//! mu = [0.0, 0.5]
 //! [base.intruder]
 //! diameter = 14.0
 //! [speed_ratio]
 //! from = 0.01
 //! to = 1.0
 //! count = 3
-//! positions = [0.3, 0.7]
-//! mu = [0.0, 0.5]
 //! "#;
 //! let study = Study::from_text(text, std::path::Path::new("mine.toml"), Scale::Full)?;
 //! assert_eq!(study.series.len(), 2);
