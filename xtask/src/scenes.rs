@@ -317,7 +317,7 @@ fn lattice_with<L: contact_laws::ContactLaw<Dim3>>(
         true,
     )
     .map_err(|e| e.to_string())?;
-    let t_c = bed_prep::contact_time::<Dim3>(law, 1.0, mass, 1.0);
+    let t_c = law.contact_time::<Dim3>(1.0, mass, 1.0);
     let dt = t_c / 50.0;
     let cfg = Config::<Dim3>::new(dt)
         .with_gravity(contact_laws::Vec3::new(0.0, 0.0, -1.0))

@@ -7,7 +7,8 @@ use dem_core::{Parallelism, Space};
 use crate::Bed;
 use crate::error::BedError;
 use crate::file::FORMAT_VERSION;
-use crate::settle::{Progress, settle};
+use crate::progress::Progress;
+use crate::settle::settle;
 use crate::spec::BedSpec;
 
 /// The cache key of a spec: 16 hex digits of FNV-1a-64 over the bed-format

@@ -44,9 +44,10 @@ use dem_core::{Parallelism, Space};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{BedError, file_error, invalid, io_error};
+use crate::finish::{Start, finish_with};
 use crate::generate::container;
 use crate::lammps::DataFile;
-use crate::settle::{Progress, Start, finish_with};
+use crate::progress::Progress;
 use crate::spec::BedSpec;
 use crate::{Bed, fnv1a64};
 

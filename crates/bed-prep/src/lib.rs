@@ -20,10 +20,12 @@
 pub mod cache;
 pub mod error;
 pub mod file;
+mod finish;
 pub mod from_file;
 pub mod generate;
 pub mod lammps;
 pub mod metrics;
+pub mod progress;
 pub mod settle;
 pub mod spec;
 pub mod tile;
@@ -35,7 +37,8 @@ pub use error::BedError;
 pub use file::{FORMAT_VERSION, Metadata};
 pub use from_file::{FileCheck, read_lammps_bed};
 pub use metrics::{BedMetrics, StressSample};
-pub use settle::{Phase, Progress, contact_time, settle};
+pub use progress::{Phase, Progress};
+pub use settle::settle;
 pub use spec::{BedSpec, Placement, Preparation, Protocol, Sides, SizeDistribution};
 
 /// A settled bed: its spec, the grains, the container and the metrics.

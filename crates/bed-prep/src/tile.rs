@@ -38,7 +38,8 @@
 use dem_core::{Domain, Parallelism, Particles, SavedHistory, Space};
 
 use crate::error::{BedError, invalid};
-use crate::settle::{Progress, Start, finish_with};
+use crate::finish::{Start, finish_with};
+use crate::progress::Progress;
 use crate::spec::BedSpec;
 use crate::{Bed, generate::container};
 

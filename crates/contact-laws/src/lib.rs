@@ -55,6 +55,7 @@ pub mod pair;
 pub mod rolling;
 pub mod space;
 pub mod spec;
+pub mod table;
 pub mod tangential;
 
 pub use composite::Contact;
@@ -64,7 +65,7 @@ pub use damping::{
 };
 pub use error::ParameterError;
 pub use history::HistoryValues;
-pub use kind::{Kind, PairTable};
+pub use kind::Kind;
 pub use law::{ContactForce, ContactInput, ContactLaw};
 pub use normal::{Hertzian, Hookean, NormalLaw, PowerLaw};
 pub use pair::{
@@ -74,6 +75,7 @@ pub use pair::{
 pub use rolling::{RollingHistory, RollingResistance, WithRolling};
 pub use space::{Angular, Dim2, Dim3, Linear, Space, Vec2, Vec3, Vector};
 pub use spec::{DampingForm, LawSpec, LawVisitor, NormalKind, TangentialForm};
+pub use table::PairTable;
 pub use tangential::{
     CundallStrack, Frictionless, Mindlin, TangentialInput, TangentialLaw, TangentialSpring,
 };

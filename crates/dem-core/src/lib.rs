@@ -13,7 +13,7 @@
 //! | the active region (frozen bodies far from the impact) | [`active`] |
 //! | the step itself, in that order | `simulation::step` |
 //! | energies and contacts, on one touching-pairs iterator | `simulation::diagnostics` |
-//! | heap bytes held, by part ([`Memory`]) | `simulation::memory` |
+//! | heap bytes held, by part ([`Memory`]) | `memory`, `simulation::memory` |
 //!
 //! The minimum image across periodic axes is written once
 //! (`domain::Periods`). The phase timers ([`PhaseTimes`]) are measured only
@@ -60,6 +60,7 @@ mod forces;
 pub mod history;
 pub mod integrator;
 pub mod io;
+pub mod memory;
 mod neighbor;
 pub mod parallel;
 pub mod particles;
@@ -71,8 +72,9 @@ pub use contact_laws::{self, Angular, ContactLaw, Dim2, Dim3, Space, Vec2, Vec3,
 pub use domain::{Domain, Wall};
 pub use error::DemError;
 pub use history::SavedHistory;
+pub use memory::Memory;
 pub use parallel::Parallelism;
 pub use particles::Particles;
 pub use simulation::{
-    Config, ContactRecord, Drive, Memory, ParticlesGuard, Partner, PhaseTimes, Simulation, Stats,
+    Config, ContactRecord, Drive, ParticlesGuard, Partner, PhaseTimes, Simulation, Stats,
 };

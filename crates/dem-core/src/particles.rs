@@ -161,7 +161,7 @@ impl<S: Space> Particles<S> {
 
     /// Heap bytes held by the arrays (their capacities).
     pub(crate) fn heap_bytes(&self) -> usize {
-        use crate::simulation::bytes;
+        use crate::memory::bytes;
         bytes(&self.id)
             + bytes(&self.position)
             + bytes(&self.velocity)

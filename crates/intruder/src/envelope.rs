@@ -74,8 +74,21 @@ fn damping_ratio(spec: &ImpactSpec, law: &LawSpec) -> Option<f64> {
         } else {
             std::f64::consts::PI * d * d * d / 6.0
         };
-    let k = law.modulus * d.powi(dim - 2);
-    Some(law.gamma_n / (2.0 * (k / (0.5 * m)).sqrt()))
+    // ζ = η / (2 sqrt(k m_eff)), with the spring and the dashpot as the law
+    // gives them (for α = 1 and a viscous dashpot, at any overlap).
+    let (m_eff, overlap) = (0.5 * m, 1e-3 * d);
+    let (k, eta) = if dim == 2 {
+        (
+            law.normal_stiffness::<contact_laws::Dim2>(overlap, d),
+            law.normal_dashpot::<contact_laws::Dim2>(overlap, d, m_eff),
+        )
+    } else {
+        (
+            law.normal_stiffness::<contact_laws::Dim3>(overlap, d),
+            law.normal_dashpot::<contact_laws::Dim3>(overlap, d, m_eff),
+        )
+    };
+    Some(eta / (2.0 * (k * m_eff).sqrt()))
 }
 
 /// Each bound of the tested envelope that `spec` crosses (none for the

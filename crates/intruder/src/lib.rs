@@ -14,17 +14,18 @@ pub mod envelope;
 pub mod error;
 pub mod extract;
 pub mod models;
+pub mod record;
 pub mod run;
 pub mod sample;
 pub mod scene;
+mod setup;
 pub mod stability;
+pub mod watch;
 
 pub use early::{EarlyEnd, EarlyRule, EarlyStage};
 pub use error::ImpactError;
 pub use extract::{Extraction, extract};
-pub use run::{
-    ImpactRecord, Snapshots, StopReason, launch_position, run_impact, run_impact_owned,
-    run_impact_with,
-};
+pub use record::{ImpactRecord, StopReason};
+pub use run::{Snapshots, launch_position, run_impact, run_impact_owned, run_impact_with};
 pub use sample::Sample;
 pub use scene::{ImpactSpec, IntruderSpec, StopRule};

@@ -266,28 +266,10 @@ impl ImpactSpec {
         if let Some(law) = &self.intruder.law {
             law.validate().map_err(|e| intruder_law_error(&e, law))?;
             // One law type per scene (the kind table holds laws of one type).
-            let bed = &self.bed.law;
-            if law.alpha != bed.alpha {
-                return Err(invalid(
-                    "intruder.law.alpha",
-                    law.alpha,
-                    "equal to bed.law.alpha (one normal law per scene)",
-                ));
-            }
-            if law.damping != bed.damping {
-                return Err(invalid(
-                    "intruder.law.damping",
-                    format!("{:?}", law.damping),
-                    "equal to bed.law.damping (one law type per scene)",
-                ));
-            }
-            if (law.needs_spin() || bed.needs_spin()) && law.tangential != bed.tangential {
-                return Err(invalid(
-                    "intruder.law.tangential",
-                    format!("{:?}", law.tangential),
-                    "equal to bed.law.tangential (one law type per scene)",
-                ));
-            }
+            self.bed
+                .law
+                .same_type_as(law)
+                .map_err(|e| intruder_law_error(&e, law))?;
             if self.bed.dimension == 2
                 && law.tangential == contact_laws::TangentialForm::Mindlin
                 && law.needs_spin()
@@ -309,8 +291,9 @@ fn intruder_law_error(
     law: &contact_laws::LawSpec,
 ) -> ImpactError {
     let value = match e.field {
-        "damping" => format!("{:?}", law.damping),
-        "tangential" => format!("{:?}", law.tangential),
+        // The names a scene file uses, not Rust's.
+        "damping" => serde_json::to_string(&law.damping).unwrap_or_default(),
+        "tangential" => serde_json::to_string(&law.tangential).unwrap_or_default(),
         _ if e.value.is_nan() => "(missing)".to_string(),
         _ => e.value.to_string(),
     };

@@ -10,10 +10,11 @@
 //! dt_{\rm dashpot} = 1 / \max_i S_\eta(i) $$
 //! are the step sizes below which the run is certainly stable (to the
 //! linearisation). Contact `c` has the normal stiffness `k = α f_el/δ` of its
-//! law at its present overlap and the dashpot `η` of its damping form
-//! (`γ_n m_eff`, `γ_n m_eff sqrt(δ R_eff)`, or `β sqrt(m_eff k)`).
+//! law at its present overlap and the dashpot `η` of its damping form, both
+//! as the law gives them ([`LawSpec::normal_stiffness`],
+//! [`LawSpec::normal_dashpot`]).
 
-use contact_laws::{ContactLaw, DampingForm, Kind, LawSpec, RestitutionDashpot, Space};
+use contact_laws::{ContactLaw, Kind, LawSpec, Space};
 use dem_core::{Partner, Simulation};
 
 /// The stability bounds at one instant.
@@ -45,12 +46,6 @@ pub fn step_limit<S: Space, L: ContactLaw<S>>(
     let p = sim.particles();
     let n = p.len();
     let (mut sk, mut se) = (vec![0.0f64; n], vec![0.0f64; n]);
-    let beta = |law: &LawSpec| {
-        law.restitution
-            .and_then(|e| RestitutionDashpot::from_restitution(law.alpha, e).ok())
-            .map_or(0.0, |d| d.beta)
-    };
-    let (beta_g, beta_i) = (beta(grains), beta(intruder));
     let mut any = false;
     for c in sim.contacts() {
         let i = c.i;
@@ -60,11 +55,7 @@ pub fn step_limit<S: Space, L: ContactLaw<S>>(
         };
         let (ri, mi) = (p.radii()[i], p.masses()[i]);
         let with_intruder = p.kinds()[i] == Kind::INTRUDER || kind_j == Kind::INTRUDER;
-        let (law, b) = if with_intruder {
-            (intruder, beta_i)
-        } else {
-            (grains, beta_g)
-        };
+        let law = if with_intruder { intruder } else { grains };
         let d = if rj.is_finite() {
             contact_laws::pair_diameter(ri, rj)
         } else {
@@ -76,14 +67,8 @@ pub fn step_limit<S: Space, L: ContactLaw<S>>(
             mi
         };
         let delta = c.overlap.max(1e-300);
-        let scale = if S::DIM == 2 { d } else { d * d };
-        let f_el = law.modulus * scale * (delta / d).powf(law.alpha);
-        let k = law.alpha * f_el / delta;
-        let eta = match law.damping {
-            DampingForm::Viscous => law.gamma_n * m_eff,
-            DampingForm::HertzViscous => law.gamma_n * m_eff * (delta * 0.25 * d).sqrt(),
-            DampingForm::Restitution => b * (m_eff * k).sqrt(),
-        };
+        let k = law.normal_stiffness::<S>(delta, d);
+        let eta = law.normal_dashpot::<S>(delta, d, m_eff);
         sk[i] += k / mi;
         se[i] += eta / mi;
         if let Some(j) = j {

@@ -78,7 +78,7 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
 
     /// Heap bytes held: (the lists, the springs).
     pub fn heap_bytes(&self) -> (usize, usize) {
-        use crate::simulation::bytes;
+        use crate::memory::bytes;
         (
             bytes(&self.offsets)
                 + bytes(&self.partners)

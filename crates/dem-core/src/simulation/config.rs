@@ -94,7 +94,7 @@ pub struct Stats {
     /// Wall-clock time spent in each phase of the step since the start.
     pub times: PhaseTimes,
     /// Heap bytes the simulation held when the counters were read.
-    pub memory: super::Memory,
+    pub memory: crate::Memory,
 }
 
 /// Wall-clock time per phase of [`Simulation::step`](super::Simulation::step), summed over the run

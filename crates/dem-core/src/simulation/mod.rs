@@ -18,8 +18,6 @@ mod step;
 pub use config::{Config, PhaseTimes, Stats};
 pub use diagnostics::{ContactRecord, Partner};
 pub use hook::Drive;
-pub use memory::Memory;
-pub(crate) use memory::bytes;
 
 /// A DEM simulation of particles under a contact law `L` in space `S`.
 ///

@@ -1,9 +1,9 @@
 //! The `custom_law` example really defines a working law from outside.
 
-#[path = "../examples/custom_law.rs"]
-mod custom_law;
+#[path = "../../examples/custom_law.rs"]
+mod example;
 
-use custom_law::{CohesiveSpring, sticking_overlap};
+use example::{CohesiveSpring, sticking_overlap};
 
 #[test]
 fn a_user_defined_cohesive_law_sticks_at_its_equilibrium_overlap() {

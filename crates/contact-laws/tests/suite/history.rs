@@ -7,7 +7,7 @@
 use contact_laws::*;
 use proptest::prelude::*;
 
-mod common;
+use crate::common;
 
 const REL: f64 = 1e-12;
 

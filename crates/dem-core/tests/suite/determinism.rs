@@ -1,6 +1,6 @@
 //! Same scene ⇒ bitwise-identical results at 1, 2 and 4 threads.
 
-mod common;
+use crate::common;
 
 use std::ops::ControlFlow;
 

@@ -1,7 +1,5 @@
 //! Binary collisions against their closed forms.
 
-mod common;
-
 use std::f64::consts::PI;
 use std::ops::ControlFlow;
 

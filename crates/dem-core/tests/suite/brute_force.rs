@@ -1,6 +1,6 @@
 //! Neighbour-list forces against brute-force O(N²) sums.
 
-mod common;
+use crate::common;
 
 use std::ops::ControlFlow;
 

@@ -4,7 +4,7 @@
 //! pass the same static criterion; its grains are the parent's, shifted by
 //! whole copy widths.
 
-mod common;
+use crate::common;
 
 use bed_prep::{Bed, BedCache, BedSpec, Sides, settle, tile};
 use common::check_static;

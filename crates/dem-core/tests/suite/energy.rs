@@ -1,6 +1,6 @@
 //! Energy conservation of undamped, frictionless systems.
 
-mod common;
+use crate::common;
 
 use std::f64::consts::PI;
 use std::ops::ControlFlow;

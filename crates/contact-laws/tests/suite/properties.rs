@@ -11,7 +11,7 @@ use contact_laws::*;
 use nalgebra::{Matrix3, Rotation2, Rotation3};
 use proptest::prelude::*;
 
-mod common;
+use crate::common;
 
 const REL: f64 = 1e-12;
 

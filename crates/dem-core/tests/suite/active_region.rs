@@ -1,7 +1,7 @@
 //! The active region (`dem_core::active`): exact where it must be, and
 //! converging to the full run as the wake tolerance shrinks.
 
-mod common;
+use crate::common;
 
 use std::ops::ControlFlow;
 

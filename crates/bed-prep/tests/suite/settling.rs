@@ -7,7 +7,7 @@
 //! (μ = 0.5) looser, φ ≈ 0.58–0.63 with Z between 4 and 6. Small beds
 //! have boundary layers, so the bands are a few percent wide.
 
-mod common;
+use crate::common;
 
 use bed_prep::{Bed, BedSpec, Sides, settle};
 use common::check_static;

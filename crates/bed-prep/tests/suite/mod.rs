@@ -1,0 +1,7 @@
+mod files;
+mod from_file;
+mod fuzz;
+mod rattlers;
+mod regression_frictional_restart;
+mod settling;
+mod tiling;

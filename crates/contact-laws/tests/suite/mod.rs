@@ -1,0 +1,5 @@
+mod blocks;
+mod history;
+mod lammps_table;
+mod properties;
+mod restitution;

@@ -1,0 +1,11 @@
+mod active_region;
+mod brute_force;
+mod by_kind;
+mod collisions;
+mod custom_law;
+mod determinism;
+mod drive_hook;
+mod energy;
+mod resting_and_rolling;
+mod rolling_resistance;
+mod stability;
