@@ -4,7 +4,7 @@
 //! (frictionless-prepared: 2D 10,000 disks, 3D 1,500 spheres; tiled 2 × 2:
 //! 3D 20,000 spheres) against impacts on directly settled ones.
 //!
-//! The beds (issue 13):
+//! The beds:
 //! - 2D, 10,000 disks (the paper's Fig. 3a bed): μ ∈ {0, 0.1, 0.5, 1} at
 //!   α = 1 and α ∈ {1.5, 2} at μ = 0, restitution 0.5 for two small
 //!   grains at relative speed 1 (`LawSpec::from_restitution`);

@@ -59,3 +59,61 @@ pub fn spec(name: &str, quick: bool) -> Result<BedSpec, String> {
         _ => Err(format!("unknown bed {name:?}")),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use experiment::study::{Scale, Study};
+
+    fn study(name: &str, scale: Scale) -> Study {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        Study::read(&root.join(format!("studies/{name}.toml")), scale).unwrap()
+    }
+
+    /// The named beds are the beds the study files run on, at both scales
+    /// (one fact in two forms: a change to either shows here).
+    #[test]
+    fn the_named_beds_are_the_study_files_beds() {
+        for (scale, quick) in [(Scale::Full, false), (Scale::Quick, true)] {
+            let fig3ab = study("fig3ab", scale);
+            let pairs = [
+                (0.0, 1.0),
+                (0.1, 1.0),
+                (0.5, 1.0),
+                (1.0, 1.0),
+                (0.0, 1.5),
+                (0.0, 2.0),
+            ];
+            for (series, (mu, alpha)) in fig3ab.series.iter().zip(pairs) {
+                let name = format!("2d:mu={mu}:alpha={alpha}");
+                assert_eq!(series.scenes[0].bed, spec(&name, quick).unwrap(), "{name}");
+            }
+            let fig4cd = study("fig4cd", scale);
+            assert_eq!(
+                fig4cd.series[0].scenes[0].bed,
+                spec("3d20k:direct", quick).unwrap()
+            );
+            let size3d = study("size3d", scale);
+            assert_eq!(
+                size3d.series[0].scenes[0].bed,
+                spec("3d100k:tiled", quick).unwrap()
+            );
+            let fig4ab = study("fig4ab", scale);
+            for series in &fig4ab.series {
+                let b = &series.scenes[0].bed;
+                assert_eq!(*b, bed_2d(0.0, 1.0, b.law.modulus, 0.1, quick).unwrap());
+            }
+        }
+    }
+
+    #[test]
+    fn bed_names_are_checked() {
+        assert!(
+            spec("3d20k:sideways", false)
+                .unwrap_err()
+                .contains("unknown preparation")
+        );
+        assert!(spec("4d", false).unwrap_err().contains("unknown bed"));
+        assert!(spec("2d:mu=x:alpha=1", false).is_err());
+    }
+}

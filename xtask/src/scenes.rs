@@ -175,8 +175,8 @@ fn impact<S: Space>(
     if scene == Scene::Impact2dFrictional {
         // Scene (a)'s settled bed under the (b) law: a frictional 2D bed of
         // 10,000 disks did not reach the static criterion within 10 minutes
-        // (frictional grains here have no rolling resistance; see the
-        // notes of issue 3), and (b) times the step, not the physics. The
+        // (frictional grains here have no rolling resistance), and (b)
+        // times the step, not the physics. The
         // grains start slightly out of balance (α = 1.5 forces at Hookean
         // overlaps) and compact a little during the run.
         let a = impact_scene(Scene::Impact2d, quick);

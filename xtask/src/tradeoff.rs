@@ -10,9 +10,8 @@
 //! The rules, fixed before the numbers were looked at:
 //! - **dt.** Against the run at t_c/800 (the converged reference; its own
 //!   error is bounded by its difference from t_c/400, given in the table).
-//!   The first measurement used t_c/400 and found it 0.27 % from t_c/200
-//!   in 3D at v_b: not converged enough to certify 0.1 %, so the reference
-//!   was halved (and t_c/400 became a setting).
+//!   t_c/400 is not the reference: it is 0.27 % from t_c/200 in 3D at v_b,
+//!   not converged enough to certify 0.1 %.
 //! - **Bed size (2D).** Against the 20,000-disk bed, same scene; the
 //!   position-to-position scatter on the default bed is given beside it, as
 //!   a different packing is a different sample.
@@ -24,12 +23,12 @@
 //! - **Presets.** For each bound (fast: 5 %, balanced: 1 %, precise:
 //!   0.1 % on F_max), the largest measured dt fraction whose F_max error is
 //!   within it at every speed in both dimensions, leaving out speeds on the
-//!   plateau (F_max < 3 M g, the fit protocol's rule). This exclusion was
-//!   added after the first measurement: on the 2D plateau the raw F_max is
-//!   the largest spike of contact chatter, and its error against the
-//!   reference was 3–44 % at every step, not decreasing with dt (the
-//!   position-to-position scatter there is 8 %), so no step meets any bound
-//!   and the rule as first stated picked no preset.
+//!   plateau (F_max < 3 M g, the fit protocol's rule): there the raw F_max
+//!   is the largest spike of contact chatter, and its error against the
+//!   reference is 3–44 % at every step, not decreasing with dt (the
+//!   position-to-position scatter there is 8 %), so no step meets any
+//!   bound. The report says that this exclusion was decided after a first
+//!   look at the numbers.
 //!
 //! Runs are kept in the figure run store, so a second call redoes only
 //! what is missing.
@@ -504,8 +503,9 @@ fn report(all: &[Measured], quick: bool, version: &str) -> String {
     t.push_str("## Presets from the measurement\n\n");
     t.push_str(
         "Rule: the largest measured dt fraction whose F_max error is within the bound at every \
-         speed in both dimensions, the plateau speeds left out (see the header of \
-         `xtask/src/tradeoff.rs` for why, and that this exclusion came after a first look).\n\n| preset | bound on F_max | dt the rule picks | `--accuracy` uses | its worst F_max error % (power-law scenes) | speed vs precise (particle-steps) |\n|---|---|---|---|---|---|\n",
+         speed in both dimensions, the plateau speeds left out: there the raw F_max is a spike of contact chatter whose \
+         error was 3–44 % at every step, not decreasing with dt (this exclusion was decided after a \
+         first look at the numbers, which had no preset meet any bound).\n\n| preset | bound on F_max | dt the rule picks | `--accuracy` uses | its worst F_max error % (power-law scenes) | speed vs precise (particle-steps) |\n|---|---|---|---|---|---|\n",
     );
     // The worst F_max error and the summed cost of a step over the
     // power-law (non-plateau) scenes.

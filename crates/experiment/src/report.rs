@@ -316,3 +316,83 @@ fn collapse(fits: &[SeriesFit]) -> String {
         Err(e) => format!("**Collapse:** not computed ({e})."),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use scaling_fit::protocol::{Run, fit_series};
+
+    fn fit(lo: f64, hi: f64) -> PowerLawFit {
+        PowerLawFit {
+            exponent: 0.5 * (lo + hi),
+            exponent_se: 0.01,
+            exponent_ci95: [lo, hi],
+            prefactor: 1.0,
+            log_prefactor_se: 0.0,
+            used: 5,
+            excluded: Vec::new(),
+            rms_log_residual: 0.0,
+        }
+    }
+
+    #[test]
+    fn the_verdict_is_read_off_the_interval() {
+        assert_eq!(verdict(&fit(1.2, 1.4), 4.0 / 3.0), "inside");
+        assert_eq!(
+            verdict(&fit(1.4, 1.6), 4.0 / 3.0),
+            "paper's value below the CI"
+        );
+        assert_eq!(
+            verdict(&fit(1.0, 1.2), 4.0 / 3.0),
+            "paper's value above the CI"
+        );
+        assert_eq!(verdict(&fit(f64::NAN, 1.2), 4.0 / 3.0), "no interval");
+        // The ends count as inside.
+        assert_eq!(verdict(&fit(4.0 / 3.0, 1.5), 4.0 / 3.0), "inside");
+    }
+
+    /// A fitted study of two series, one on the paper's laws and one far
+    /// from them: the sentences count one inside and name the other.
+    #[test]
+    fn the_agreement_sentences_follow_the_fits() {
+        let mut runs = Vec::new();
+        for (series, b) in [("on 4/3", 4.0 / 3.0), ("steep", 2.0)] {
+            for k in 0..8 {
+                let v = 10f64.powf(-2.0 + 0.25 * k as f64);
+                for s in [0.99, 1.01] {
+                    runs.push(Run {
+                        series: series.into(),
+                        speed_ratio: v,
+                        force: s * 0.5 * v.powf(b),
+                        time: s * 0.3 * v.powf(-2.0 / 3.0),
+                        weight: 1e-6,
+                    });
+                }
+            }
+        }
+        let rules = Rules::default();
+        let fits = vec![
+            fit_series("on 4/3", &runs, &rules),
+            fit_series("steep", &runs, &rules),
+        ];
+        let study = crate::study::Study::from_text(
+            "name = \"synthetic\"\n",
+            std::path::Path::new("s.toml"),
+            crate::study::Scale::Full,
+        )
+        .unwrap();
+        let sec = Section {
+            study,
+            results: vec![Vec::new(), Vec::new()],
+            fits,
+            figures: Vec::new(),
+        };
+        let text = exponents(std::slice::from_ref(&sec));
+        assert!(text.contains("for 1 of 2 series"), "{text}");
+        assert!(
+            text.contains("steep: F_max exponent 2.000 (4/3: paper's value below the CI)"),
+            "{text}"
+        );
+        assert!(!text.contains("on 4/3: F_max"), "{text}");
+    }
+}

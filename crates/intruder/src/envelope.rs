@@ -1,5 +1,5 @@
 //! The tested envelope: the scene parameters the extreme-case tests
-//! (`tests/extremes.rs`, issue 15) have shown to integrate soundly, and a
+//! (`tests/suite/extremes.rs`) have shown to integrate soundly, and a
 //! check that names each bound a scene crosses.
 //!
 //! A scene outside the envelope is not refused (it may well be fine); it is
@@ -41,7 +41,7 @@ impl std::fmt::Display for EnvelopeWarning {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "outside the tested envelope: {} = {:.4e}, tested {} (tests/extremes.rs; results there are unverified)",
+            "outside the tested envelope: {} = {:.4e}, tested {} (crates/intruder/tests/suite/extremes.rs; results there are unverified)",
             self.field, self.value, self.tested
         )
     }

@@ -105,7 +105,7 @@ fn the_cache_settles_a_spec_once() {
     );
     assert_eq!(bits(&a), bits(&b));
     assert!(cache.path(&spec).exists());
-    // A corrupted cached file (issue 13: it stopped every run with
+    // A corrupted cached file (one that would stop every run with
     // "checksum mismatch") is moved aside and the bed made again, the same.
     let path = cache.path(&spec);
     let mut bytes = std::fs::read(&path).unwrap();

@@ -7,8 +7,7 @@
 //!
 //! CI runs proptest's default number of cases; a long run sets
 //! `PROPTEST_CASES`, e.g. `PROPTEST_CASES=1000000 cargo test --release -p
-//! bed-prep --test fuzz` (the count reached is in the closing note of
-//! issue 6).
+//! bed-prep fuzz`.
 
 use std::path::Path;
 use std::sync::OnceLock;

@@ -383,3 +383,31 @@ where
         .map_err(|e| err(&e))?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn log_ticks_label_one_two_five_per_decade() {
+        assert_eq!(tick(0.001, true), "0.001");
+        assert_eq!(tick(0.02, true), "0.02");
+        assert_eq!(tick(500.0, true), "500");
+        assert_eq!(tick(2e-5, true), "2e-5");
+        assert_eq!(tick(1e4, true), "1e4");
+        assert_eq!(tick(3.0, true), "", "only 1, 2 and 5 times a power of ten");
+        assert_eq!(tick(0.25, false), "0.25");
+        assert_eq!(tick(-0.0, false), "0");
+        assert_eq!(tick(1.5e-4, false), "1.50e-4");
+    }
+
+    #[test]
+    fn ranges_pad_the_data_and_survive_no_data() {
+        let (a, b) = range([1.0, 10.0].into_iter(), true);
+        assert!(a < 1.0 && b > 10.0);
+        assert_eq!(range(std::iter::empty(), true), (0.1, 10.0));
+        // Non-positive values are left out on a log axis.
+        let (a, _) = range([-1.0, 0.0, 2.0, 4.0].into_iter(), true);
+        assert!(a > 1.0 && a < 2.0);
+    }
+}

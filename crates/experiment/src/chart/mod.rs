@@ -4,6 +4,7 @@
 
 pub mod draw;
 pub mod figures;
+mod plots;
 
 pub use draw::{draw, draw_grid};
 

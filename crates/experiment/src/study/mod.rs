@@ -30,6 +30,7 @@
 //! # Ok::<(), experiment::Error>(())
 //! ```
 
+mod expand;
 pub mod file;
 pub mod grid;
 

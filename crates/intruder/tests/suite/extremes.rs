@@ -1,4 +1,4 @@
-//! Stability at the extremes (issue 15, item 4): small systems, seconds
+//! Stability at the extremes: small systems, seconds
 //! each. Every run must end by its stop rule (not as unstable), with finite
 //! samples and the intruder's momentum balanced by the recorded forces to
 //! rounding (velocity Verlet's trapezoid rule), which a silently broken

@@ -1,4 +1,4 @@
-//! Regression (issue 14): an impact at `v0 = v_b`, the top of the paper's
+//! Regression: an impact at `v0 = v_b`, the top of the paper's
 //! speed range, stopped on the old 0.5 d overlap limit. Under the default
 //! stability monitor it must run to the end of its early stage, with
 //! finite samples, momentum balanced and energy bounded by the input.

@@ -31,7 +31,7 @@ fn bad_scenes_name_the_field() {
     t.intruder.lateral = vec![1.5];
     assert_eq!(field(t), "intruder.lateral");
     // One entry per horizontal axis: a 2D scene with three is refused, not
-    // read as its first (issue 13); absent means the centre.
+    // read as its first; absent means the centre.
     let mut t = s.clone();
     t.intruder.lateral = vec![0.5, 0.5, 0.5];
     assert_eq!(field(t), "intruder.lateral");
@@ -104,7 +104,7 @@ fn bad_scenes_name_the_field() {
 
 #[test]
 fn the_scene_the_bed_and_the_space_must_agree() {
-    // Issue 13: `run_impact::<Dim3>` on a 2D scene panicked in
+    // Regression: `run_impact::<Dim3>` on a 2D scene panicked in
     // `launch_position`; a scene whose box is not the bed's placed the
     // intruder off the bed. Both are refused with the field named.
     use dem_core::{Dim2, Dim3, Parallelism};

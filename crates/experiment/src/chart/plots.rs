@@ -1,0 +1,362 @@
+//! One function per kind of figure ([`crate::study::Plot`]), each filling
+//! a [`Chart`] from the study's results and fits.
+
+use super::figures::{View, added_mass, anchor, curve, trace_panels};
+use super::{Chart, Corner, Curve, Slope};
+use crate::study::{Model, Plot};
+
+pub(super) fn force(c: &mut Chart, v: &View<'_>) {
+    let View {
+        figure,
+        study,
+        fits,
+        force_label,
+        ..
+    } = *v;
+    c.x_label = "v0 / v_b".into();
+    c.y_label = force_label.to_string();
+    c.log_x = true;
+    c.log_y = true;
+    let weights: Vec<f64> = fits
+        .iter()
+        .filter_map(|f| f.points.first().map(|p| p.weight))
+        .collect();
+    let differ = weights.windows(2).any(|w| (w[0] / w[1] - 1.0).abs() > 1e-9);
+    for f in fits {
+        let mut k = curve(
+            &f.series,
+            f.points
+                .iter()
+                .map(|p| (p.speed_ratio, p.force_mean, p.force_sd)),
+        );
+        // Each series' own plateau M g (dotted, its colour) when
+        // the series differ in it.
+        if differ {
+            k.plateau = f.points.first().map(|p| p.weight);
+        }
+        c.curves.push(k);
+    }
+    let through = anchor(fits, true);
+    c.slopes.push(Slope {
+        label: "paper: 4/3".into(),
+        slope: 4.0 / 3.0,
+        through,
+        colour: 0,
+    });
+    if figure.models.contains(&Model::Shock) {
+        c.slopes.push(Slope {
+            label: "shock (α = 1): slope 1".into(),
+            slope: 1.0,
+            through,
+            colour: 1,
+        });
+    }
+    if figure.models.contains(&Model::Poncelet) {
+        c.slopes.push(Slope {
+            label: "Poncelet: slope 2".into(),
+            slope: 2.0,
+            through,
+            colour: 3,
+        });
+    }
+    if differ {
+        c.title.push_str(" (dotted: each series' M g)");
+    } else if let Some(p) = fits.first().and_then(|f| f.points.first()) {
+        c.hlines.push((p.weight, "M g".into()));
+    }
+    if figure.models.contains(&Model::AddedMass)
+        && let Some(model) = added_mass(study)
+    {
+        c.curves.push(model);
+    }
+}
+
+pub(super) fn si(c: &mut Chart, v: &View<'_>) {
+    let View {
+        figure,
+        study,
+        fits,
+        ..
+    } = *v;
+    let force = figure.plot == Plot::ForceSi;
+    c.x_label = "v0 (m/s)".into();
+    c.y_label = if force { "F_max (N)" } else { "t_max (s)" }.into();
+    c.log_x = true;
+    c.log_y = true;
+    if !force {
+        c.legend = Corner::LowerLeft;
+    }
+    let mut through = None;
+    for (f, series) in fits.iter().zip(&study.series) {
+        let Some(scene) = series.scenes.first() else {
+            continue;
+        };
+        let g = scene.groups();
+        let unit = if force { g.force_unit } else { g.time_unit };
+        let mut k = curve(
+            &f.series,
+            f.points.iter().map(|p| {
+                let (m, sd) = if force {
+                    (p.force_mean, p.force_sd)
+                } else {
+                    (p.time_mean, p.time_sd)
+                };
+                (p.speed_ratio * g.vb, m * unit, sd * unit)
+            }),
+        );
+        if force {
+            k.plateau = f.points.first().map(|p| p.weight * unit);
+        }
+        if through.is_none() {
+            through = f.points.iter().rev().find(|p| !p.plateau).map(|p| {
+                let y = if force { p.force_mean } else { p.time_mean };
+                (p.speed_ratio * g.vb, y * unit)
+            });
+        }
+        c.curves.push(k);
+    }
+    c.slopes.push(Slope {
+        label: if force { "paper: 4/3" } else { "paper: −2/3" }.into(),
+        slope: if force { 4.0 / 3.0 } else { -2.0 / 3.0 },
+        through: through.unwrap_or((1.0, 1.0)),
+        colour: 0,
+    });
+}
+
+pub(super) fn time(c: &mut Chart, v: &View<'_>) {
+    let View { fits, .. } = *v;
+    c.x_label = "v0 / v_b".into();
+    c.y_label = "t_max v_b / D".into();
+    c.log_x = true;
+    c.log_y = true;
+    c.legend = Corner::LowerLeft;
+    for f in fits {
+        c.curves.push(curve(
+            &f.series,
+            f.points
+                .iter()
+                .map(|p| (p.speed_ratio, p.time_mean, p.time_sd)),
+        ));
+    }
+    c.slopes.push(Slope {
+        label: "paper: −2/3".into(),
+        slope: -2.0 / 3.0,
+        through: anchor(fits, false),
+        colour: 0,
+    });
+}
+
+pub(super) fn force_vs_density(c: &mut Chart, v: &View<'_>) {
+    let View {
+        study,
+        results,
+        force_label,
+        dim,
+        ..
+    } = *v;
+    c.x_label = "σ_i / σ_g".into();
+    c.y_label = format!("{force_label} at the top speed");
+    c.log_x = true;
+    c.log_y = true;
+    let mut pts = Vec::new();
+    for (series, done) in study.series.iter().zip(results) {
+        let Some(top) = done
+            .iter()
+            .filter_map(|d| d.summary.as_ref().filter(|_| d.failure.is_none()))
+            .map(|s| s.speed_ratio)
+            .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))))
+        else {
+            continue;
+        };
+        let f: Vec<f64> = done
+            .iter()
+            .filter_map(|d| d.summary.as_ref().filter(|_| d.failure.is_none()))
+            .filter(|s| s.speed_ratio == top)
+            .map(|s| s.force)
+            .collect();
+        let density = series.scenes[0].intruder.density / series.scenes[0].bed.density;
+        let n = f.len() as f64;
+        let mean = f.iter().sum::<f64>() / n;
+        let sd = if f.len() > 1 {
+            (f.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+        } else {
+            f64::NAN
+        };
+        pts.push((density, mean, sd));
+    }
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    c.curves.push(curve(
+        &format!("{dim}, at each series' top speed"),
+        pts.into_iter(),
+    ));
+}
+
+pub(super) fn running(c: &mut Chart, v: &View<'_>) {
+    let View { study, fits, .. } = *v;
+    c.x_label = "v0 / v_b (window centre)".into();
+    c.y_label = "local exponent d ln F_max / d ln v0 (and of t_max)".into();
+    // A window of three single runs has one degree of freedom (t =
+    // 12.7): the range is fixed so that the exponents stay readable.
+    c.legend = Corner::LowerRight;
+    c.y_range = Some((-3.0, 3.5));
+    c.log_x = true;
+    for f in fits {
+        c.curves.push(Curve {
+            label: format!("F: {}", f.series),
+            points: f
+                .running
+                .iter()
+                .map(|r| (r.speed_ratio, r.force_exponent))
+                .collect(),
+            errors: f
+                .running
+                .iter()
+                .map(|r| (r.force_ci95[0], r.force_ci95[1]))
+                .collect(),
+            ..Curve::default()
+        });
+    }
+    if let Some(f) = fits.first() {
+        c.curves.push(Curve {
+            label: format!("t: {}", f.series),
+            points: f
+                .running
+                .iter()
+                .map(|r| (r.speed_ratio, r.time_exponent))
+                .collect(),
+            errors: f
+                .running
+                .iter()
+                .map(|r| (r.time_ci95[0], r.time_ci95[1]))
+                .collect(),
+            ..Curve::default()
+        });
+    }
+    c.hlines.push((4.0 / 3.0, "paper: 4/3".into()));
+    c.hlines.push((-2.0 / 3.0, "paper: −2/3".into()));
+    let alpha = study
+        .series
+        .first()
+        .and_then(|s| s.scenes.first())
+        .map_or(1.0, |s| s.bed.law.alpha);
+    c.hlines.push((
+        2.0 * alpha / (alpha + 1.0),
+        format!("shock: 2α/(α+1), α = {alpha}"),
+    ));
+    c.hlines.push((0.0, "plateau: 0".into()));
+}
+
+pub(super) fn raw_over_smoothed(c: &mut Chart, v: &View<'_>) {
+    let View { study, results, .. } = *v;
+    c.x_label = "v0 / v_b".into();
+    c.y_label = "raw F_max / smoothed F_max".into();
+    c.log_x = true;
+    for (series, done) in study.series.iter().zip(results) {
+        let pts: Vec<(f64, f64)> = done
+            .iter()
+            .filter_map(|d| d.summary.as_ref().filter(|_| d.failure.is_none()))
+            .map(|s| (s.speed_ratio, s.f_max_raw / s.f_max_smooth))
+            .collect();
+        c.curves.push(Curve {
+            label: series.label.clone(),
+            points: pts,
+            ..Curve::default()
+        });
+    }
+    c.hlines.push((1.0, "no bias: 1".into()));
+}
+
+pub(super) fn exponent_map(c: &mut Chart, v: &View<'_>) {
+    let View { study, fits, .. } = *v;
+    c.x_label = "bed prestress ρ_g g d / E*".into();
+    c.y_label = "fitted F_max exponent (95 % CI)".into();
+    c.log_x = true;
+    // One curve per damping form: the series' label up to its comma.
+    let mut forms: Vec<(String, Curve)> = Vec::new();
+    for (series, f) in study.series.iter().zip(fits) {
+        let (Some(ff), Some(scene)) = (&f.force, series.scenes.first()) else {
+            continue;
+        };
+        let b = &scene.bed;
+        let prestress = b.density * b.gravity / b.law.modulus;
+        let form = series.label.split(',').next().unwrap_or("").to_string();
+        let entry = match forms.iter_mut().find(|x| x.0 == form) {
+            Some(e) => e,
+            None => {
+                forms.push((
+                    form.clone(),
+                    Curve {
+                        label: form.clone(),
+                        ..Curve::default()
+                    },
+                ));
+                forms.last_mut().expect("pushed")
+            }
+        };
+        entry.1.points.push((prestress, ff.exponent));
+        let [lo, hi] = ff.exponent_ci95;
+        entry.1.errors.push(if lo.is_finite() && hi.is_finite() {
+            (lo, hi)
+        } else {
+            (ff.exponent, ff.exponent)
+        });
+    }
+    c.curves = forms.into_iter().map(|f| f.1).collect();
+    c.hlines.push((4.0 / 3.0, "paper: 4/3".into()));
+    c.hlines.push((1.2, "shock: 2α/(α+1) = 6/5".into()));
+    c.hlines.push((2.0, "Poncelet: 2".into()));
+}
+
+pub(super) fn boundary(c: &mut Chart, v: &View<'_>) {
+    let View { study, results, .. } = *v;
+    // Each speed relative to its own value on the widest bed, so
+    // that a dependence on the bed shows as a departure from 1.
+    c.x_label = "bed width / D (depth grows with it)".into();
+    c.y_label = "F_max / F_max on the widest bed".into();
+    c.log_x = true;
+    for (series, done) in study.series.iter().zip(results) {
+        let mut by: Vec<(f64, Vec<f64>)> = Vec::new();
+        for (d, sc) in done.iter().zip(&series.scenes) {
+            let Some(s) = d.summary.as_ref().filter(|_| d.failure.is_none()) else {
+                continue;
+            };
+            let w = sc.bed.width / sc.intruder.diameter;
+            match by.iter_mut().find(|x| x.0 == w) {
+                Some(x) => x.1.push(s.force),
+                None => by.push((w, vec![s.force])),
+            }
+        }
+        by.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let stats = |f: &[f64]| {
+            let n = f.len() as f64;
+            let m = f.iter().sum::<f64>() / n;
+            let sd = if f.len() > 1 {
+                (f.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+            } else {
+                f64::NAN
+            };
+            (m, sd)
+        };
+        let Some(reference) = by.last().map(|x| stats(&x.1).0) else {
+            continue;
+        };
+        c.curves.push(curve(
+            &series.label,
+            by.iter().map(|(w, f)| {
+                let (m, sd) = stats(f);
+                (*w, m / reference, sd / reference)
+            }),
+        ));
+    }
+    c.hlines.push((1.0, "no dependence on the bed".into()));
+    c.legend = Corner::LowerLeft;
+}
+
+/// Drawn as panels by `trace_panels`; as one chart: every trace.
+pub(super) fn traces(c: &mut Chart, v: &View<'_>) {
+    let View { study, results, .. } = *v;
+    *c = trace_panels(study, results)
+        .into_iter()
+        .next()
+        .unwrap_or_default();
+}
