@@ -9,10 +9,12 @@ mod sweeps;
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
+/// The binary under test.
 pub fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_granimpact"))
 }
 
+/// A fresh folder for one test.
 pub fn tmp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("granimpact-cli-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
@@ -20,6 +22,7 @@ pub fn tmp(name: &str) -> PathBuf {
     d
 }
 
+/// What a command printed, stdout then stderr.
 pub fn text(o: &Output) -> String {
     format!(
         "{}{}",
