@@ -75,7 +75,7 @@ mod tests {
     #[test]
     fn the_named_beds_are_the_study_files_beds() {
         for (scale, quick) in [(Scale::Full, false), (Scale::Quick, true)] {
-            let fig3ab = study("fig3ab", scale);
+            let fig3a = study("fig3a", scale);
             let pairs = [
                 (0.0, 1.0),
                 (0.1, 1.0),
@@ -84,7 +84,7 @@ mod tests {
                 (0.0, 1.5),
                 (0.0, 2.0),
             ];
-            for (series, (mu, alpha)) in fig3ab.series.iter().zip(pairs) {
+            for (series, (mu, alpha)) in fig3a.series.iter().zip(pairs) {
                 let name = format!("2d:mu={mu}:alpha={alpha}");
                 assert_eq!(series.scenes[0].bed, spec(&name, quick).unwrap(), "{name}");
             }

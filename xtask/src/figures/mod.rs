@@ -39,7 +39,7 @@ pub struct Options {
 /// the traces and the 3D set (a long full run stopped early has the most
 /// telling studies done); files not listed run after these, by name.
 const ORDER: [&str; 9] = [
-    "fig3ab", "traces", "fig4cd", "fig4ab", "fig3cd", "map3d", "boundary", "size3d", "virtual",
+    "fig3a", "traces", "fig4cd", "fig4ab", "fig3cd", "map3d", "boundary", "size3d", "virtual",
 ];
 
 /// Every study file of `root/studies`, in run order.
@@ -192,10 +192,10 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
 }
 
 /// Fig. 1: synthetic photoelastic frames (two short runs, not stored) of
-/// the first scene of `fig3ab`'s first series at `v0/v_b = 0.1`.
+/// the first scene of `fig3a`'s first series at `v0/v_b = 0.1`.
 fn fig1(root: &Path, out: &Path, quick: bool) -> Result<Extra, String> {
     let scale = if quick { Scale::Quick } else { Scale::Full };
-    let study = Study::read(&root.join("studies/fig3ab.toml"), scale).map_err(|e| e.to_string())?;
+    let study = Study::read(&root.join("studies/fig3a.toml"), scale).map_err(|e| e.to_string())?;
     let mut spec = study.series[0].scenes[0].clone();
     spec.intruder.lateral = vec![0.5];
     spec.intruder.speed = 0.1 * spec.vb();
