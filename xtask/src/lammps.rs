@@ -169,6 +169,8 @@ fn peak(forces: &[f64], weight: f64, dt: f64) -> (f64, f64) {
     (fmax, (k as f64 - first as f64) * dt)
 }
 
+// One function on purpose: the LAMMPS input is written, run and read
+// back in the order of the input file it builds.
 fn run_lammps(quick: bool, dir: &Path) -> Result<(LammpsRun, crate::Measurement, String), String> {
     let spec = impact_scene(Scene::Impact3d, quick);
     let cache = BedCache::default_location();

@@ -120,6 +120,9 @@ fn down<S: Space>(g: f64) -> S::Vector {
     S::from_fn(|k| if k + 1 == S::DIM { -g } else { 0.0 })
 }
 
+// One function on purpose (about 200 lines): the phases share one
+// simulation, one step budget and one set of thresholds, and run in a fixed
+// order that a reader checks against `Protocol`'s docs from top to bottom.
 fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
     spec: &BedSpec,
     law: L,

@@ -137,6 +137,8 @@ pub fn file_bed_spec<S: Space>(spec: &BedSpec, path: &Path) -> Result<BedSpec, B
 
 /// The grains of `data` in the bed's frame and the spec with the file's
 /// count and box, after every check that needs only the file.
+// One function on purpose: a flat list of the checks a file must pass,
+// each naming its atom, in the order they are documented above.
 fn place<S: Space>(
     spec: &BedSpec,
     data: &DataFile,

@@ -276,56 +276,7 @@ fn run(cli: Cli) -> Result<(), String> {
             scene,
             from,
             lammps,
-        } => {
-            let mut spec = read_scene(scene.as_deref())?;
-            if let Some(file) = from {
-                spec.bed = BedSpec {
-                    grains: 0,
-                    width: 0.0,
-                    depth: 0.0,
-                    sizes: Default::default(),
-                    placement: Default::default(),
-                    file: Some(file.display().to_string()),
-                    ..spec.bed
-                };
-            }
-            let report = |m: &bed_prep::BedMetrics, n: usize| {
-                println!(
-                    "{n} grains; packing fraction {:.4}; coordination {:.3}; rattlers {:.3}",
-                    m.packing_fraction, m.coordination, m.rattler_fraction
-                );
-                println!(
-                    "surface {:.3} ± {:.3}; residual kinetic energy {:.2e} m g d; max speed {:.2e} sqrt(g d); force residual {:.2e}; max overlap {:.2e} d; prestress {:.3e}",
-                    m.surface_height,
-                    m.roughness,
-                    m.kinetic_per_grain,
-                    m.max_speed,
-                    m.force_residual,
-                    m.max_overlap,
-                    m.prestress
-                );
-            };
-            if spec.bed.dimension == 2 {
-                let bed = bed_for::<Dim2>(&spec, par).map_err(|e| e.to_string())?;
-                report(&bed.metrics, bed.particles.len());
-                if let Some(path) = lammps {
-                    output::write_lammps(&bed, &path)?;
-                }
-            } else {
-                let bed = bed_for::<Dim3>(&spec, par).map_err(|e| e.to_string())?;
-                report(&bed.metrics, bed.particles.len());
-                if let Some(path) = lammps {
-                    output::write_lammps(&bed, &path)?;
-                }
-            }
-            if spec.bed.file.is_none() {
-                println!(
-                    "cached at {}",
-                    BedCache::default_location().path(&spec.bed).display()
-                );
-            }
-            Ok(())
-        }
+        } => bed(scene, from, lammps, par),
         Command::Impact {
             scene,
             speed_ratio,
@@ -333,59 +284,133 @@ fn run(cli: Cli) -> Result<(), String> {
             snapshots,
             accuracy,
             active_region,
-        } => {
-            let mut spec = read_scene(scene.as_deref())?;
-            if let Some(a) = accuracy {
-                a.apply(&mut spec);
-            }
-            if active_region.is_some() {
-                spec.active_region = active_region;
-            }
-            if let Some(r) = speed_ratio {
-                if !(r.is_finite() && r > 0.0) {
-                    return Err(format!(
-                        "invalid `--speed-ratio` = {r}: must be finite and > 0"
-                    ));
-                }
-                spec.intruder.speed = r * spec.vb();
-            }
-            for w in intruder::envelope::check(&spec) {
-                eprintln!("granimpact: warning: {w}");
-            }
-            let mut times = snapshots;
-            if let Some(bad) = times.iter().find(|t| !(t.is_finite() && **t >= 0.0)) {
-                return Err(format!(
-                    "invalid `--snapshots` time {bad}: must be finite and >= 0"
-                ));
-            }
-            times.sort_by(f64::total_cmp);
-            let snaps = (!times.is_empty()).then_some(intruder::Snapshots {
-                times: &times,
-                dir: &out,
-            });
-            match run_with(&spec, par, snaps) {
-                Ok(rec) => {
-                    output::print_summary(&rec);
-                    output::write_impact(&rec, &out)?;
-                    Ok(())
-                }
-                // Keep what was recorded, marked incomplete, then fail.
-                Err(intruder::ImpactError::Unstable {
-                    diagnostic,
-                    partial,
-                }) => {
-                    output::write_impact(&partial, &out)?;
-                    Err(format!(
-                        "run unstable: {diagnostic}; the {} steps before it are in {}, marked incomplete",
-                        partial.samples.len(),
-                        out.display()
-                    ))
-                }
-                Err(e) => Err(e.to_string()),
-            }
-        }
+        } => impact(
+            scene,
+            speed_ratio,
+            &out,
+            snapshots,
+            (accuracy, active_region),
+            par,
+        ),
         Command::Study { spec, batch, quick } => study::study(&spec, &batch, quick, par),
         Command::Sweep { spec, batch } => study::sweep(&spec, &batch, par),
         Command::Fit { table, json } => study::fit(&table, json.as_deref()),
+    }
+}
+
+/// `granimpact bed`.
+fn bed(
+    scene: Option<PathBuf>,
+    from: Option<PathBuf>,
+    lammps: Option<PathBuf>,
+    par: Parallelism,
+) -> Result<(), String> {
+    let mut spec = read_scene(scene.as_deref())?;
+    if let Some(file) = from {
+        spec.bed = BedSpec {
+            grains: 0,
+            width: 0.0,
+            depth: 0.0,
+            sizes: Default::default(),
+            placement: Default::default(),
+            file: Some(file.display().to_string()),
+            ..spec.bed
+        };
+    }
+    let report = |m: &bed_prep::BedMetrics, n: usize| {
+        println!(
+            "{n} grains; packing fraction {:.4}; coordination {:.3}; rattlers {:.3}",
+            m.packing_fraction, m.coordination, m.rattler_fraction
+        );
+        println!(
+            "surface {:.3} ± {:.3}; residual kinetic energy {:.2e} m g d; max speed {:.2e} sqrt(g d); force residual {:.2e}; max overlap {:.2e} d; prestress {:.3e}",
+            m.surface_height,
+            m.roughness,
+            m.kinetic_per_grain,
+            m.max_speed,
+            m.force_residual,
+            m.max_overlap,
+            m.prestress
+        );
+    };
+    if spec.bed.dimension == 2 {
+        let bed = bed_for::<Dim2>(&spec, par).map_err(|e| e.to_string())?;
+        report(&bed.metrics, bed.particles.len());
+        if let Some(path) = lammps {
+            output::write_lammps(&bed, &path)?;
+        }
+    } else {
+        let bed = bed_for::<Dim3>(&spec, par).map_err(|e| e.to_string())?;
+        report(&bed.metrics, bed.particles.len());
+        if let Some(path) = lammps {
+            output::write_lammps(&bed, &path)?;
+        }
+    }
+    if spec.bed.file.is_none() {
+        println!(
+            "cached at {}",
+            BedCache::default_location().path(&spec.bed).display()
+        );
+    }
+    Ok(())
+}
+
+/// `granimpact impact`.
+fn impact(
+    scene: Option<PathBuf>,
+    speed_ratio: Option<f64>,
+    out: &Path,
+    snapshots: Vec<f64>,
+    (accuracy, active_region): (Option<intruder::accuracy::Accuracy>, Option<f64>),
+    par: Parallelism,
+) -> Result<(), String> {
+    let mut spec = read_scene(scene.as_deref())?;
+    if let Some(a) = accuracy {
+        a.apply(&mut spec);
+    }
+    if active_region.is_some() {
+        spec.active_region = active_region;
+    }
+    if let Some(r) = speed_ratio {
+        if !(r.is_finite() && r > 0.0) {
+            return Err(format!(
+                "invalid `--speed-ratio` = {r}: must be finite and > 0"
+            ));
+        }
+        spec.intruder.speed = r * spec.vb();
+    }
+    for w in intruder::envelope::check(&spec) {
+        eprintln!("granimpact: warning: {w}");
+    }
+    let mut times = snapshots;
+    if let Some(bad) = times.iter().find(|t| !(t.is_finite() && **t >= 0.0)) {
+        return Err(format!(
+            "invalid `--snapshots` time {bad}: must be finite and >= 0"
+        ));
+    }
+    times.sort_by(f64::total_cmp);
+    let snaps = (!times.is_empty()).then_some(intruder::Snapshots {
+        times: &times,
+        dir: out,
+    });
+    match run_with(&spec, par, snaps) {
+        Ok(rec) => {
+            output::print_summary(&rec);
+            output::write_impact(&rec, out)?;
+            Ok(())
+        }
+        // Keep what was recorded, marked incomplete, then fail.
+        Err(intruder::ImpactError::Unstable {
+            diagnostic,
+            partial,
+        }) => {
+            output::write_impact(&partial, out)?;
+            Err(format!(
+                "run unstable: {diagnostic}; the {} steps before it are in {}, marked incomplete",
+                partial.samples.len(),
+                out.display()
+            ))
+        }
+        Err(e) => Err(e.to_string()),
     }
 }

@@ -151,8 +151,15 @@ pub fn exponents(sections: &[Section]) -> String {
             );
         }
     }
-    // The plateau: F_max / (M g) at each fitted series' slowest speed
-    // (the paper: F_max ≈ M g there).
+    s.push_str(&plateau(sections));
+    s.push_str(&failures(sections));
+    s
+}
+
+/// F_max / (M g) at each fitted series' slowest speed (the paper: F_max ≈
+/// M g there), as one sentence.
+fn plateau(sections: &[Section]) -> String {
+    let mut s = String::new();
     let mut plateau = Vec::new();
     for sec in sections.iter().filter(|sec| sec.study.fitted) {
         for (series, done) in sec.study.series.iter().zip(&sec.results) {
@@ -180,6 +187,12 @@ pub fn exponents(sections: &[Section]) -> String {
             plateau.join("; ")
         );
     }
+    s
+}
+
+/// The runs that failed, each with its reason.
+fn failures(sections: &[Section]) -> String {
+    let mut s = String::new();
     let failures: Vec<String> = sections
         .iter()
         .flat_map(|sec| {

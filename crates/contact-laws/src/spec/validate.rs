@@ -6,6 +6,8 @@ use super::*;
 impl LawSpec {
     /// Checks every field's range and that each field belongs to the
     /// choices made (see the module docs).
+    // A flat list of checks, one per field and choice, in the order of the
+    // struct's fields (about 100 lines on purpose).
     pub fn validate(&self) -> Result<(), ParameterError> {
         positive("modulus", self.modulus)?;
         positive("alpha", self.alpha)?;

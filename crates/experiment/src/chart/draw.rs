@@ -206,6 +206,9 @@ pub fn on<DB: DrawingBackend>(
     }
 }
 
+// One function on purpose: plotters' chart context is generic over the
+// backend and both coordinate types, and every element is drawn into it in
+// legend order.
 fn body<DB, X, Y>(
     root: DrawingArea<DB, plotters::coord::Shift>,
     c: &Chart,
