@@ -1,7 +1,8 @@
 //! The code version of the physics, `GRANIMPACT_ENGINE`: the crate version
 //! and FNV-1a-64 over the paths and bytes of every source file that can
-//! change a run's numbers (the library crates' `src/` folders, this crate's
-//! runner and `Cargo.lock`). A change to tests, the CLI, the charts or the
+//! change a stored run's numbers (the engine crates' `src/` folders, the
+//! dimensionless groups, this crate's runner and run summary, and
+//! `Cargo.lock`). A change to tests, the CLI, the fits, the charts or the
 //! report keeps the version, so finished runs stay reusable; a change to the
 //! engine, committed or not, gives a new one. No git is needed, so a source
 //! tarball gets the same version as its checkout.
@@ -9,13 +10,14 @@
 use std::path::{Path, PathBuf};
 
 /// The sources that make a run's physics, relative to the workspace root.
-const ENGINE: [&str; 7] = [
+const ENGINE: [&str; 8] = [
     "crates/contact-laws/src",
     "crates/dem-core/src",
     "crates/bed-prep/src",
     "crates/intruder/src",
-    "crates/scaling-fit/src",
+    "crates/scaling-fit/src/groups.rs",
     "crates/experiment/src/run.rs",
+    "crates/experiment/src/store.rs",
     "Cargo.lock",
 ];
 

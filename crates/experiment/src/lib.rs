@@ -52,7 +52,8 @@ pub use store::{RunStore, RunSummary, Trace};
 pub use whole::{Done, Options, draw_figures, run_study, run_study_with_beds, write_study};
 
 /// The code version of the physics: the crate version and a hash of the
-/// engine's sources (the library crates, this crate's runner and
+/// sources that can change a stored run's numbers (the engine crates, the
+/// dimensionless groups, this crate's runner and run summary, and
 /// `Cargo.lock`), computed when the crate is built.
 pub const CODE_VERSION: &str = env!("GRANIMPACT_ENGINE");
 

@@ -110,6 +110,13 @@ impl BedSpec {
             positive("width", self.width)?;
             if self.dimension == 3 {
                 positive("depth", self.depth)?;
+            } else if self.depth != 0.0 {
+                // Accepted, it would only change the bed's cache key.
+                return Err(invalid(
+                    "depth",
+                    self.depth,
+                    "absent in 2D (a 2D bed has no depth)",
+                ));
             }
             if let Some(f) = self.floor {
                 return Err(invalid("floor", f, "absent unless `file` is given"));

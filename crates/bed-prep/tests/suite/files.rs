@@ -358,6 +358,15 @@ fn bad_specs_name_the_field() {
         }),
         "depth"
     );
+    // A depth in 2D would only change the cache key: refused, not ignored.
+    assert_eq!(
+        field(BedSpec {
+            dimension: 2,
+            depth: 20.0,
+            ..s.clone()
+        }),
+        "depth"
+    );
     // Unknown fields in a spec file are refused.
     let json = serde_json::to_string(&s)
         .unwrap()
