@@ -1,7 +1,17 @@
 //! `granimpact`: beds, impacts, studies and fits from the command line.
 //! Clap and printing over the `experiment` crate.
 
+/// `println!` that ends the program quietly on a closed pipe
+/// ([`output::say`]).
+macro_rules! say {
+    ($($t:tt)*) => {
+        $crate::output::say(format_args!($($t)*))
+    };
+}
+
+mod beds;
 mod output;
+mod plot;
 mod study;
 
 use std::path::{Path, PathBuf};
@@ -11,7 +21,7 @@ use std::time::Instant;
 use bed_prep::{Bed, BedCache, BedSpec};
 use clap::{Parser, Subcommand};
 use dem_core::{Dim2, Dim3, Parallelism, Space};
-use intruder::{ImpactRecord, ImpactSpec};
+use intruder::ImpactSpec;
 
 /// Fast DEM for high-speed intruder impact into granular beds.
 #[derive(Parser)]
@@ -95,6 +105,13 @@ enum Command {
         #[arg(long)]
         json: Option<PathBuf>,
     },
+    /// Draw an output folder's charts: `F(t)` of an `impact` folder, or
+    /// `F_max`, `t_max` and the running exponents of a `study`/`sweep`
+    /// folder, as SVG and PNG beside its files.
+    Plot {
+        /// The folder.
+        dir: PathBuf,
+    },
     /// Scene files.
     Scene {
         /// Print the full default scene as TOML.
@@ -150,103 +167,18 @@ fn parallelism(threads: Option<usize>) -> Result<Parallelism, String> {
     }
 }
 
-fn progress_line(p: &bed_prep::Progress) {
-    if p.step.is_multiple_of(20_000) {
-        eprintln!(
-            "  settling: {:?} step {} kinetic {:.2e} m g d, max speed {:.2e} sqrt(g d), residual {:.2e}",
-            p.phase, p.step, p.kinetic, p.max_speed, p.residual
-        );
-    }
-}
-
 fn bed_for<S: Space>(scene: &ImpactSpec, par: Parallelism) -> Result<Bed<S>, bed_prep::BedError> {
     let spec = &scene.bed;
     let cache = BedCache::default_location();
     let start = Instant::now();
-    if let Some(file) = &spec.file {
-        eprintln!("reading the bed from {file}…");
-        let (bed, _) = cache.get_or_load::<S>(spec, scene.max_overlap, par, progress_line)?;
-        if bed.metrics.steps > 0 {
-            eprintln!(
-                "bed relaxed in {} steps, {:.1} s",
-                bed.metrics.steps,
-                start.elapsed().as_secs_f64()
-            );
-        }
-        return Ok(bed);
-    }
-    let path = cache.path(spec);
-    if !path.exists() {
-        eprintln!(
-            "making the bed ({} grains; cached at {} for next time)…",
-            spec.grains,
-            path.display()
-        );
-    } else if let Err(bed_prep::BedError::File { reason, .. }) = cache.get::<S>(spec) {
-        eprintln!(
-            "the cached bed {} cannot be used ({reason}): moving it aside to {}.bad and making the bed again…",
-            path.display(),
-            path.display()
-        );
-    }
-    let (bed, origin) = cache.get_or_make::<S>(spec, par, progress_line)?;
-    if !origin.cached() {
-        eprintln!("bed made in {:.1} s", start.elapsed().as_secs_f64());
+    beds::announce(scene);
+    let settling = beds::Settling::new(scene);
+    let (bed, origin) =
+        cache.get_or_load::<S>(spec, scene.max_overlap, par, |p| settling.report(p))?;
+    if let Some(line) = beds::ready(origin, &bed.metrics, start.elapsed().as_secs_f64()) {
+        eprintln!("{line}");
     }
     Ok(bed)
-}
-
-fn run_with(
-    spec: &ImpactSpec,
-    par: Parallelism,
-    snaps: Option<intruder::Snapshots<'_>>,
-) -> Result<ImpactRecord, intruder::ImpactError> {
-    announce_bed(spec);
-    if spec.bed.file.is_some() && !spec.bed.check.is_static() {
-        let cache = BedCache::default_location();
-        let (_, metrics) = experiment::prepare_bed(spec, &cache, par, progress_line)
-            .map_err(intruder::ImpactError::from)?;
-        if let Some(w) = experiment::as_is_warning(&spec.bed, &metrics) {
-            eprintln!("granimpact: warning: {w}");
-        }
-    }
-    experiment::run_scene_with(
-        spec,
-        &BedCache::default_location(),
-        par,
-        snaps,
-        progress_line,
-    )
-}
-
-/// Says, before a run, that its bed will be read from a file, made, or
-/// remade (a cached one is read silently).
-fn announce_bed(scene: &ImpactSpec) {
-    let spec = &scene.bed;
-    let cache = BedCache::default_location();
-    if let Some(file) = &spec.file {
-        eprintln!("reading the bed from {file}…");
-        return;
-    }
-    let path = cache.path(spec);
-    let get = if spec.dimension == 2 {
-        cache.get::<Dim2>(spec).map(|_| ())
-    } else {
-        cache.get::<Dim3>(spec).map(|_| ())
-    };
-    if !path.exists() {
-        eprintln!(
-            "making the bed ({} grains; cached at {} for next time)…",
-            spec.grains,
-            path.display()
-        );
-    } else if let Err(bed_prep::BedError::File { reason, .. }) = get {
-        eprintln!(
-            "the cached bed {} cannot be used ({reason}): moving it aside to {}.bad and making the bed again…",
-            path.display(),
-            path.display()
-        );
-    }
 }
 
 fn main() -> ExitCode {
@@ -269,7 +201,7 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             let text =
                 toml::to_string(&experiment::input::default_scene()).map_err(|e| e.to_string())?;
-            print!("{}", annotate_law_choices(&text));
+            say!("{}", annotate_law_choices(&text).trim_end());
             Ok(())
         }
         Command::Bed {
@@ -295,6 +227,12 @@ fn run(cli: Cli) -> Result<(), String> {
         Command::Study { spec, batch, quick } => study::study(&spec, &batch, quick, par),
         Command::Sweep { spec, batch } => study::sweep(&spec, &batch, par),
         Command::Fit { table, json } => study::fit(&table, json.as_deref()),
+        Command::Plot { dir } => {
+            for p in plot::plot(&dir)? {
+                say!("wrote {}", p.display());
+            }
+            Ok(())
+        }
     }
 }
 
@@ -318,11 +256,13 @@ fn bed(
         };
     }
     let report = |m: &bed_prep::BedMetrics, n: usize| {
-        println!(
+        say!(
             "{n} grains; packing fraction {:.4}; coordination {:.3}; rattlers {:.3}",
-            m.packing_fraction, m.coordination, m.rattler_fraction
+            m.packing_fraction,
+            m.coordination,
+            m.rattler_fraction
         );
-        println!(
+        say!(
             "surface {:.3} ± {:.3}; residual kinetic energy {:.2e} m g d; max speed {:.2e} sqrt(g d); force residual {:.2e}; max overlap {:.2e} d; prestress {:.3e}",
             m.surface_height,
             m.roughness,
@@ -347,7 +287,7 @@ fn bed(
         }
     }
     if spec.bed.file.is_none() {
-        println!(
+        say!(
             "cached at {}",
             BedCache::default_location().path(&spec.bed).display()
         );
@@ -393,10 +333,17 @@ fn impact(
         times: &times,
         dir: out,
     });
-    match run_with(&spec, par, snaps) {
+    beds::prepare(&spec, par)?;
+    let cache = BedCache::default_location();
+    match experiment::run_scene_with(&spec, &cache, par, snaps, |_| {}) {
         Ok(rec) => {
             output::print_summary(&rec);
-            output::write_impact(&rec, out)?;
+            let mut written = output::write_impact(&rec, out)?;
+            written.extend(output::snapshots_written(&rec, &times, out));
+            for p in &written {
+                output::say(format_args!("wrote {}", p.display()));
+            }
+            output::say(format_args!("plot it: granimpact plot {}", out.display()));
             Ok(())
         }
         // Keep what was recorded, marked incomplete, then fail.
@@ -406,9 +353,10 @@ fn impact(
         }) => {
             output::write_impact(&partial, out)?;
             Err(format!(
-                "run unstable: {diagnostic}; the {} steps before it are in {}, marked incomplete",
+                "run unstable: {diagnostic}; the {} steps before it are in {}, marked incomplete; remedy: a smaller `dt_fraction` (now {}) or `--accuracy balanced` or `precise`",
                 partial.samples.len(),
-                out.display()
+                out.display(),
+                spec.dt_fraction
             ))
         }
         Err(e) => Err(e.to_string()),

@@ -1,7 +1,7 @@
 //! Output files: every file carries the scene, seed, code version and scene hash.
 
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use bed_prep::Bed;
 use bed_prep::file::write_atomic;
@@ -20,7 +20,7 @@ pub fn summary(rec: &ImpactRecord) -> Option<Summary> {
 pub fn print_summary(rec: &ImpactRecord) {
     let secs = rec.wall_seconds;
     let Some(s) = summary(rec) else {
-        println!(
+        say!(
             "the intruder never touched the bed ({} steps)",
             rec.samples.len()
         );
@@ -30,41 +30,47 @@ pub fn print_summary(rec: &ImpactRecord) {
         scaling_fit::Groups::force_unit_name(rec.spec.bed.dimension),
         scaling_fit::Groups::TIME_UNIT_NAME,
     );
-    println!(
+    say!(
         "v0/v_b = {:.4e} (v0 = {:.4e}), M g = {:.4e}, {} steps at dt = {:.3e}, stopped: {}, {:.1} s",
-        s.speed_ratio, rec.spec.intruder.speed, s.weight, s.steps, s.dt, s.stop, secs
+        s.speed_ratio,
+        rec.spec.intruder.speed,
+        s.weight,
+        s.steps,
+        s.dt,
+        s.stop,
+        secs
     );
     if let Some(moving) = rec.moving_steps {
         let all = rec.bodies as f64 * rec.samples.len() as f64;
-        println!(
+        say!(
             "active region: {moving} moving particle-steps of {all:.0} ({:.2}× fewer)",
             all / moving.max(1) as f64
         );
     }
-    println!(
+    say!(
         "F_max (early stage, raw)      = {:.5e}  = {:.5e} {fu}  = {:.3} M g",
         s.f_max_raw,
         s.f_max_raw / s.force_unit,
         s.f_max_raw / s.weight
     );
-    println!(
+    say!(
         "t_max (early stage, raw)      = {:.5e}  = {:.5e} {tu}",
         s.t_max_raw,
         s.t_max_raw / s.time_unit
     );
-    println!(
+    say!(
         "F_max (smoothed over {:.3e}) = {:.5e}  = {:.5e} {fu}  (raw / smoothed = {:.3})",
         s.smoothing,
         s.f_max_smooth,
         s.f_max_smooth / s.force_unit,
         s.f_max_raw / s.f_max_smooth
     );
-    println!(
+    say!(
         "t_max (smoothed)              = {:.5e}  = {:.5e} {tu}",
         s.t_max_smooth,
         s.t_max_smooth / s.time_unit
     );
-    println!(
+    say!(
         "early stage ended at {:.4e} {tu} after contact ({}); largest force of the whole run {:.5e} {fu} at {:.4e} {tu}",
         s.early_end / s.time_unit,
         rec.peak.map_or("no contact".to_string(), |p| p
@@ -76,8 +82,32 @@ pub fn print_summary(rec: &ImpactRecord) {
     );
 }
 
-/// Writes `timeseries.csv` and `summary.json` into `out` (atomically).
-pub fn write_impact(rec: &ImpactRecord, out: &Path) -> Result<(), String> {
+/// The columns of `timeseries.csv`, with their units (scene units: the
+/// mean grain diameter is the length unit; SI for an SI scene).
+const COLUMNS: [(&str, &str); 8] = [
+    ("time", "time since launch"),
+    (
+        "force_vertical",
+        "grain force on the intruder, vertical component, upward (decelerating) positive; gravity excluded",
+    ),
+    ("force_lateral_x", "grain force, first horizontal component"),
+    (
+        "force_lateral_y",
+        "grain force, second horizontal component (0 in 2D)",
+    ),
+    ("height", "height of the intruder's centre above the floor"),
+    (
+        "velocity_vertical",
+        "vertical velocity of the intruder (negative while sinking)",
+    ),
+    ("acceleration_vertical", "vertical acceleration F/M − g"),
+    ("contacts", "grains (and walls) touching the intruder"),
+];
+
+/// Writes `timeseries.csv` (a `#` header naming the code, the scene, each
+/// column and the units) and `summary.json` into `out`, atomically; returns
+/// the files written.
+pub fn write_impact(rec: &ImpactRecord, out: &Path) -> Result<Vec<PathBuf>, String> {
     let hash = scene_hash(&rec.spec);
     let mut csv = String::new();
     let scene = serde_json::to_string(&rec.spec).map_err(|e| e.to_string())?;
@@ -86,14 +116,24 @@ pub fn write_impact(rec: &ImpactRecord, out: &Path) -> Result<(), String> {
         "# granimpact {CODE_VERSION} scene_hash={hash} seed={} dt={:e}",
         rec.spec.bed.seed, rec.dt
     );
+    let g = rec.spec.groups();
+    let _ = writeln!(
+        csv,
+        "# units: the scene's (length: mean grain diameter d unless the scene is in SI); force unit {} = {:e}, time unit D/v_b = {:e}, v_b = {:e}",
+        scaling_fit::Groups::force_unit_name(rec.spec.bed.dimension),
+        g.force_unit,
+        g.time_unit,
+        g.vb
+    );
+    for (name, what) in COLUMNS {
+        let _ = writeln!(csv, "# {name}: {what}");
+    }
     let _ = writeln!(csv, "# scene={scene}");
     if let Some(why) = &rec.incomplete {
         let _ = writeln!(csv, "# INCOMPLETE: {why}");
     }
-    let _ = writeln!(
-        csv,
-        "time,force,force_x,force_y,height,velocity,acceleration,contacts"
-    );
+    let header: Vec<&str> = COLUMNS.iter().map(|c| c.0).collect();
+    let _ = writeln!(csv, "{}", header.join(","));
     for s in &rec.samples {
         let _ = writeln!(
             csv,
@@ -109,17 +149,46 @@ pub fn write_impact(rec: &ImpactRecord, out: &Path) -> Result<(), String> {
         );
     }
     let err = |e: bed_prep::BedError| e.to_string();
-    write_atomic(&out.join("timeseries.csv"), csv.as_bytes()).map_err(err)?;
+    let mut written = vec![out.join("timeseries.csv")];
+    write_atomic(&written[0], csv.as_bytes()).map_err(err)?;
     if let Some(s) = summary(rec) {
         let json = serde_json::to_vec_pretty(&s).map_err(|e| e.to_string())?;
-        write_atomic(&out.join("summary.json"), &json).map_err(err)?;
+        let p = out.join("summary.json");
+        write_atomic(&p, &json).map_err(err)?;
+        written.push(p);
     }
-    println!(
-        "wrote {} and {}",
-        out.join("timeseries.csv").display(),
-        out.join("summary.json").display()
-    );
-    Ok(())
+    Ok(written)
+}
+
+/// The VTK snapshots a run wrote (one per asked time within the run), with
+/// a warning for each time past its end.
+pub fn snapshots_written(rec: &ImpactRecord, times: &[f64], out: &Path) -> Vec<PathBuf> {
+    let end = rec.samples.last().map_or(0.0, |s| s.time);
+    let mut files = Vec::new();
+    for (k, t) in times.iter().enumerate() {
+        let p = out.join(format!("snapshot_{k:03}.vtk"));
+        if *t <= end && p.exists() {
+            files.push(p);
+        } else {
+            eprintln!(
+                "granimpact: warning: no snapshot at t = {t:e}: the run ended at t = {end:e} ({})",
+                rec.stop
+            );
+        }
+    }
+    files
+}
+
+/// Prints a line to stdout; a closed pipe (`granimpact … | head -1`) ends
+/// the program quietly, as a Unix tool does, instead of a panic.
+pub fn say(args: std::fmt::Arguments<'_>) {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = writeln!(out, "{args}")
+        && e.kind() == std::io::ErrorKind::BrokenPipe
+    {
+        std::process::exit(0);
+    }
 }
 
 pub fn write_lammps<S: Space>(bed: &Bed<S>, path: &Path) -> Result<(), String> {
@@ -139,6 +208,6 @@ pub fn write_lammps<S: Space>(bed: &Bed<S>, path: &Path) -> Result<(), String> {
     DataFile::from_particles(&bed.particles, bounds)
         .write(path)
         .map_err(|e| e.to_string())?;
-    println!("wrote {}", path.display());
+    say(format_args!("wrote {}", path.display()));
     Ok(())
 }

@@ -71,7 +71,7 @@ fn report_progress(p: &Progress<'_>) {
             p.elapsed
         );
         if p.done == p.total {
-            eprintln!();
+            eprintln!("");
         }
     } else {
         eprintln!(
@@ -119,8 +119,12 @@ fn run(
         study.len(),
         store.dir().display()
     );
-    let progress = |p: &bed_prep::Progress| crate::progress_line(p);
-    let opts = Options { ..opts };
+    let settling = study.scenes().next().map(crate::beds::Settling::new);
+    let progress = |p: &bed_prep::Progress| {
+        if let Some(s) = &settling {
+            s.report(p)
+        }
+    };
     let done = experiment::run_study_with_beds(&study, &store, &opts, &progress, report_progress)
         .map_err(|e| e.to_string())?;
     let failures: Vec<String> = done
@@ -163,7 +167,7 @@ pub fn study(spec: &Path, args: &BatchArgs, quick: bool, par: Parallelism) -> Re
     let written = experiment::write_study(&done, &args.out).map_err(|e| e.to_string())?;
     print_fits(&done.fits, &done.study.rules);
     for p in written {
-        println!("wrote {}", p.display());
+        say!("wrote {}", p.display());
     }
     Ok(())
 }
@@ -187,16 +191,19 @@ pub fn sweep(spec: &Path, args: &BatchArgs, par: Parallelism) -> Result<(), Stri
 fn print_fits(fits: &[SeriesFit], rules: &Rules) {
     for fit in fits {
         if fits.len() > 1 {
-            println!("series {}:", fit.series);
+            say!("series {}:", fit.series);
         }
         print_fit("raw", fit, rules);
     }
 }
 
 fn print_fit(label: &str, fit: &SeriesFit, rules: &Rules) {
-    println!(
+    say!(
         "{:>12} {:>5} {:>24} {:>24}",
-        "v0/v_b", "runs", "F_max/unit (mean ± sd)", "t_max/unit (mean ± sd)"
+        "v0/v_b",
+        "runs",
+        "F_max/unit (mean ± sd)",
+        "t_max/unit (mean ± sd)"
     );
     let spread = |m: f64, sd: f64, n: usize| {
         if n > 1 {
@@ -206,7 +213,7 @@ fn print_fit(label: &str, fit: &SeriesFit, rules: &Rules) {
         }
     };
     for p in &fit.points {
-        println!(
+        say!(
             "{:>12.4e} {:>5} {} {}{}",
             p.speed_ratio,
             p.runs,
@@ -222,13 +229,13 @@ fn print_fit(label: &str, fit: &SeriesFit, rules: &Rules) {
         );
     }
     let (Some(ff), Some(tf)) = (&fit.force, &fit.time) else {
-        println!(
+        say!(
             "{label:>9}: no fit ({})",
             fit.error.as_deref().unwrap_or("no points")
         );
         return;
     };
-    println!(
+    say!(
         "{label:>9}: F_max/unit ∝ (v0/v_b)^{:.3} ± {:.3} (95% CI {:.3}..{:.3}), t_max/unit ∝ (v0/v_b)^{:.3} ± {:.3} (95% CI {:.3}..{:.3}); {} points used, {} on the plateau ({}) and {} above v_b excluded; paper: 4/3 and −2/3",
         ff.exponent,
         ff.exponent_se,
@@ -261,7 +268,7 @@ pub fn fit(table: &Path, json: Option<&Path>) -> Result<(), String> {
     let mut reports = serde_json::Map::new();
     for (r, s) in raw.iter().zip(&smoothed) {
         if raw.len() > 1 {
-            println!("series {}:", r.series);
+            say!("series {}:", r.series);
         }
         print_fit("raw", r, &rules);
         let (Some(_), Some(_)) = (&r.force, &r.time) else {
@@ -293,7 +300,7 @@ pub fn fit(table: &Path, json: Option<&Path>) -> Result<(), String> {
 /// The exponents line of a fit only.
 fn print_fit_line(label: &str, fit: &SeriesFit, rules: &Rules) {
     match (&fit.force, &fit.time) {
-        (Some(ff), Some(tf)) => println!(
+        (Some(ff), Some(tf)) => say!(
             "{label:>9}: F_max/unit ∝ (v0/v_b)^{:.3} ± {:.3} (95% CI {:.3}..{:.3}), t_max/unit ∝ (v0/v_b)^{:.3} ± {:.3} (95% CI {:.3}..{:.3}); {} points used ({} excluded)",
             ff.exponent,
             ff.exponent_se,
@@ -306,7 +313,7 @@ fn print_fit_line(label: &str, fit: &SeriesFit, rules: &Rules) {
             ff.used,
             experiment::fit::plateau_rule(rules),
         ),
-        _ => println!(
+        _ => say!(
             "{label:>9}: no fit ({})",
             fit.error.as_deref().unwrap_or("no points")
         ),

@@ -105,6 +105,7 @@ fn impact_runs_and_writes_its_outputs() {
     assert!(!out.status.success(), "{t}");
     assert!(t.contains("unstable") && t.contains("overlap"), "{t}");
     assert!(t.contains("at step") && t.contains("particle id"), "{t}");
+    assert!(t.contains("remedy: a smaller `dt_fraction`"), "{t}");
     let csv = std::fs::read_to_string(dir.join("bad/timeseries.csv")).unwrap();
     assert!(csv.contains("# INCOMPLETE: "), "{csv}");
     assert!(
@@ -148,5 +149,67 @@ fn impact_writes_vtk_snapshots_when_asked() {
         assert_eq!(kinds.iter().filter(|&&k| k == "1").count(), 1);
         assert_eq!(kinds.iter().filter(|&&k| k == "0").count(), 300);
     }
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+/// The output explains itself: the table's columns and units, every file
+/// written, the plot command; a closed pipe ends quietly; `plot` draws the
+/// trace.
+#[test]
+fn impact_output_names_its_columns_and_files_and_survives_a_closed_pipe() {
+    let dir = tmp("explain");
+    let scene = small_scene(&dir);
+    let out_dir = dir.join("out");
+    let run = |extra: &[&str]| {
+        let mut c = bin();
+        c.args(["impact", "--scene", scene.to_str().unwrap(), "--out"])
+            .arg(&out_dir)
+            .args(extra)
+            .env("GRANIMPACT_CACHE", dir.join("cache"));
+        c
+    };
+    let out = run(&["--snapshots", "0,1e9"]).output().unwrap();
+    assert!(out.status.success(), "{}", text(&out));
+    let t = text(&out);
+    for f in ["timeseries.csv", "summary.json", "snapshot_000.vtk"] {
+        assert!(
+            t.contains(&format!("wrote {}", out_dir.join(f).display())),
+            "{f}: {t}"
+        );
+    }
+    assert!(t.contains("no snapshot at t = 1e9"), "{t}");
+    assert!(t.contains("plot it: granimpact plot"), "{t}");
+    assert!(
+        !t.contains("Some(") && !t.contains("Relaxed") && !t.contains("Depth"),
+        "no Rust debug text: {t}"
+    );
+    let csv = std::fs::read_to_string(out_dir.join("timeseries.csv")).unwrap();
+    assert!(
+        csv.contains("# units:") && csv.contains("# force_vertical: "),
+        "{csv}"
+    );
+    assert!(
+        csv.lines().any(|l| l.starts_with("time,force_vertical,")),
+        "{csv}"
+    );
+    // `plot` draws the trace beside the files.
+    let plot = bin().args(["plot"]).arg(&out_dir).output().unwrap();
+    assert!(plot.status.success(), "{}", text(&plot));
+    assert!(
+        out_dir
+            .join("trace.png")
+            .metadata()
+            .is_ok_and(|m| m.len() > 0)
+    );
+    // A closed pipe: the run ends without a panic (exit 0, as `head` expects).
+    let mut child = run(&[])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take()); // the reader goes away before anything is printed
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!String::from_utf8_lossy(&o.stderr).contains("panicked"));
     let _ = std::fs::remove_dir_all(dir);
 }

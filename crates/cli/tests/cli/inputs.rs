@@ -250,3 +250,25 @@ fn a_scene_file_chooses_each_law() {
     );
     let _ = std::fs::remove_dir_all(dir);
 }
+
+/// A field that does not apply is refused, not ignored.
+#[test]
+fn a_scene_file_changes_only_what_it_gives() {
+    // (A partial scene read in full: `experiment::input`'s tests.)
+    let dir = tmp("partial");
+    let depth = dir.join("depth.toml");
+    std::fs::write(&depth, "[bed]\ndepth = 20.0\n").unwrap();
+    let out = bin()
+        .args(["impact", "--scene", depth.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let t = text(&out);
+    assert!(
+        t.contains("`bed.depth`") && t.contains("absent in 2D"),
+        "{t}"
+    );
+    assert!(t.contains("depth.toml:2:"), "{t}");
+    assert_eq!(t.trim().lines().count(), 1, "{t}");
+    let _ = std::fs::remove_dir_all(dir);
+}

@@ -60,6 +60,16 @@ fn a_study_runs_whole_or_in_shards_to_the_same_table() {
     }
     let whole = std::fs::read_to_string(dir.join("whole/results.csv")).unwrap();
     assert_eq!(whole.lines().count(), 13, "{whole}");
+    // `plot` draws a table's fits with the figures' chart code.
+    let plot = bin()
+        .args(["plot"])
+        .arg(dir.join("whole"))
+        .output()
+        .unwrap();
+    assert!(plot.status.success(), "{}", text(&plot));
+    for f in ["fit_force.png", "fit_time.png", "fit_running.svg"] {
+        assert!(dir.join("whole").join(f).exists(), "{f}");
+    }
     let report = std::fs::read_to_string(dir.join("whole/REPORT.md")).unwrap();
     assert!(report.starts_with("# My study"), "{report}");
     assert!(report.contains("bed.law.mu=0.5"), "{report}");

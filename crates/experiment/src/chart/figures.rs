@@ -6,6 +6,7 @@ use scaling_fit::protocol::SeriesFit;
 use super::plots;
 use super::{Chart, Corner, Curve, Mark};
 use crate::Results;
+use crate::store::{RunSummary, Trace};
 use crate::study::{Figure, Plot, Study};
 
 fn unit_names(study: &Study) -> (String, &'static str) {
@@ -125,40 +126,93 @@ pub fn trace_panels(study: &Study, results: &Results) -> Vec<Chart> {
         let (Some(s), Some(tr)) = (&d.summary, &d.trace) else {
             continue;
         };
-        let scale = s.force_unit / s.f_max_raw;
-        let mut c = Chart {
-            title: format!("{} (ended: {})", series.label, s.stop.name()),
-            x_label: "(t − t0) v_b / D".into(),
-            y_label: "F / F_max".into(),
-            legend: Corner::UpperRight,
-            ..Chart::default()
-        };
-        c.curves.push(Curve {
-            label: "grain force on the intruder".into(),
-            points: tr
-                .time
-                .iter()
-                .zip(&tr.force)
-                .map(|(t, f)| (*t, f * scale))
-                .collect(),
-            line: true,
-            ..Curve::default()
-        });
-        c.marks.push(Mark {
-            at: (s.time, 1.0),
-            label: "early-stage peak (F_max, t_max)".into(),
-            filled: false,
-        });
-        c.marks.push(Mark {
-            at: (s.t_max_global / s.time_unit, s.f_max_global / s.f_max_raw),
-            label: "global maximum".into(),
-            filled: true,
-        });
-        c.vlines
-            .push((s.early_end / s.time_unit, "end of the early stage".into()));
-        out.push(c);
+        out.push(trace_chart(&series.label, s, tr));
     }
     out
+}
+
+/// One run's `F/F_max` against `(t − t0) v_b/D`, with the early-stage peak,
+/// the global maximum and the end of the early stage marked.
+pub fn trace_chart(title: &str, s: &RunSummary, tr: &Trace) -> Chart {
+    let scale = s.force_unit / s.f_max_raw;
+    let mut c = Chart {
+        title: format!("{title} (ended: {})", s.stop.name()),
+        x_label: "(t − t0) v_b / D".into(),
+        y_label: "F / F_max".into(),
+        legend: Corner::UpperRight,
+        ..Chart::default()
+    };
+    c.curves.push(Curve {
+        label: "grain force on the intruder".into(),
+        points: tr
+            .time
+            .iter()
+            .zip(&tr.force)
+            .map(|(t, f)| (*t, f * scale))
+            .collect(),
+        line: true,
+        ..Curve::default()
+    });
+    c.marks.push(Mark {
+        at: (s.time, 1.0),
+        label: "early-stage peak (F_max, t_max)".into(),
+        filled: false,
+    });
+    c.marks.push(Mark {
+        at: (s.t_max_global / s.time_unit, s.f_max_global / s.f_max_raw),
+        label: "global maximum".into(),
+        filled: true,
+    });
+    c.vlines
+        .push((s.early_end / s.time_unit, "end of the early stage".into()));
+    c
+}
+
+/// A chart of fits alone (no study around them: a results table read
+/// back, of `dimension` and force exponent `alpha`): [`Plot::Force`],
+/// [`Plot::Time`] or [`Plot::Running`]; `None` for the kinds that need the
+/// runs themselves.
+pub fn fit_chart(figure: &Figure, fits: &[SeriesFit], dimension: u8, alpha: f64) -> Option<Chart> {
+    if !matches!(figure.plot, Plot::Force | Plot::Time | Plot::Running) {
+        return None;
+    }
+    let three_d = dimension == 3;
+    let force_label = format!("F_max / ({})", Groups::force_unit_name(dimension));
+    // What the charts read of a study: the dimension and α.
+    let mut scene = crate::input::default_scene();
+    scene.bed.dimension = dimension;
+    scene.bed.law.alpha = alpha;
+    let study = Study {
+        name: String::new(),
+        title: figure.title.clone(),
+        claim: String::new(),
+        series: vec![crate::study::Series {
+            label: String::new(),
+            scenes: vec![scene],
+        }],
+        figures: Vec::new(),
+        traces: false,
+        fitted: true,
+        rules: Default::default(),
+    };
+    let mut c = Chart {
+        title: figure.title.clone(),
+        ..Chart::default()
+    };
+    let view = View {
+        figure,
+        study: &study,
+        results: &Vec::new(),
+        fits,
+        force_label: &force_label,
+        dim: if three_d { "3D" } else { "2D" },
+    };
+    match figure.plot {
+        Plot::Force => plots::force(&mut c, &view),
+        Plot::Time => plots::time(&mut c, &view),
+        _ => plots::running(&mut c, &view),
+    }
+    Some(c)
 }
 
 /// The added-mass model's `F_max = A v0` (`intruder::models::AddedMass`,
