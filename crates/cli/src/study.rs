@@ -71,7 +71,7 @@ fn report_progress(p: &Progress<'_>) {
             p.elapsed
         );
         if p.done == p.total {
-            eprintln!("");
+            eprintln!();
         }
     } else {
         eprintln!(
