@@ -186,7 +186,10 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(msg) => {
-            eprintln!("granimpact: {msg}");
+            // Every error at once, one line each.
+            for line in msg.lines() {
+                eprintln!("granimpact: {line}");
+            }
             ExitCode::FAILURE
         }
     }

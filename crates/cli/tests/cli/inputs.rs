@@ -270,5 +270,25 @@ fn a_scene_file_changes_only_what_it_gives() {
     );
     assert!(t.contains("depth.toml:2:"), "{t}");
     assert_eq!(t.trim().lines().count(), 1, "{t}");
+    // Every error at once, one line each.
+    let two = dir.join("two.toml");
+    std::fs::write(
+        &two,
+        "[bed]\ndepth = 20.0\n[intruder]\nspeed = -1.0\ndiamter = 3.0\n",
+    )
+    .unwrap();
+    let out = bin()
+        .args(["impact", "--scene", two.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let t = text(&out);
+    assert_eq!(t.trim().lines().count(), 3, "{t}");
+    assert!(t.lines().all(|l| l.starts_with("granimpact: ")), "{t}");
+    assert!(
+        t.contains("did you mean `diameter`")
+            && t.contains("`intruder.speed`")
+            && t.contains("`bed.depth`"),
+        "{t}"
+    );
     let _ = std::fs::remove_dir_all(dir);
 }

@@ -1,6 +1,6 @@
 //! Fuzzing the scene and study parsers: arbitrary text and mutations of
 //! valid files (byte edits, truncations, insertions, token swaps) must give
-//! a value or a one-line error — never a panic, a hang or an unbounded
+//! a value or errors of one line each — never a panic, a hang or an unbounded
 //! allocation (a study asking for 10^20 runs is refused before anything is
 //! built).
 //!
@@ -104,8 +104,10 @@ fn mutate(base: &str, edits: &[(f64, u8, u8)], tokens: &[(f64, usize)]) -> Strin
 
 fn check_scene(text: &str) {
     if let Err(e) = super::scene_from_text(text, Path::new("fuzz.toml")) {
+        // Every error at once: at most ten lines, each naming the file.
         let msg = e.to_string();
-        assert!(!msg.contains('\n'), "{msg}");
+        assert!(msg.lines().count() <= super::errors::MAX_ERRORS, "{msg}");
+        assert!(msg.lines().all(|l| l.starts_with("fuzz.toml")), "{msg}");
     }
 }
 

@@ -28,6 +28,7 @@
 //! assert!(e.ends_with("scene.toml:2: unknown field `diamter`, expected one of `diameter`, `density`, `speed`, `lateral`, `gap`, `law` (did you mean `diameter`?)"), "{e}");
 //! ```
 
+pub mod errors;
 #[cfg(test)]
 mod fuzz;
 pub mod suggest;
@@ -173,16 +174,42 @@ pub fn read_scene(path: Option<&Path>) -> Result<ImpactSpec, Error> {
 
 /// The scene of a scene file's `text` (`path` names it in errors): laid
 /// over the default, the `accuracy` preset applied, every field checked.
+///
+/// Every error is reported at once, one line each (up to
+/// [`errors::MAX_ERRORS`]; see [`errors`]).
 pub fn scene_from_text(text: &str, path: &Path) -> Result<ImpactSpec, Error> {
     let mut table: toml::Table = toml_file::parse(text, path).map_err(Error::Input)?;
     let accuracy = take_accuracy(&mut table, text, path)?;
-    let mut spec = scene_over(&default_scene(), &table, text, path, "")?;
-    if let Some(a) = accuracy {
-        a.apply(&mut spec);
+    let mut lines = Vec::new();
+    let spec = loop {
+        match scene_over(&default_scene(), &table, text, path, "") {
+            Ok(spec) => break Some(spec),
+            Err(e) => {
+                let line = e.to_string();
+                let unknown = errors::unknown_field(&line).map(str::to_string);
+                lines.push(line);
+                let removed = unknown.is_some_and(|name| errors::remove_key(&mut table, &name));
+                if !removed || lines.len() >= errors::MAX_ERRORS {
+                    break None;
+                }
+            }
+        }
+    };
+    if let Some(mut spec) = spec {
+        if let Some(a) = accuracy {
+            a.apply(&mut spec);
+        }
+        let room = errors::MAX_ERRORS - lines.len();
+        lines.extend(
+            errors::range_error_lines(&spec, text, path, "")
+                .into_iter()
+                .take(room),
+        );
+        if lines.is_empty() {
+            return Ok(spec);
+        }
     }
-    spec.validate()
-        .map_err(|e| Error::Input(toml_file::scene_error(text, path, "", &e)))?;
-    Ok(spec)
+    Err(Error::Input(lines.join("\n")))
 }
 
 /// Takes the file's `accuracy` field out of `table` (it is not a scene
@@ -255,6 +282,39 @@ mod tests {
         let over: toml::Table = toml::from_str("[bed.law]\ndamping = \"viscous\"\n").unwrap();
         merge(&mut t, &over);
         assert!(t["bed"]["law"].as_table().unwrap().contains_key("gamma_n"));
+    }
+
+    #[test]
+    fn every_error_is_reported_at_once_one_line_each() {
+        let e = read("[bed]\ngrains = 0\nwidht = 3.0\n[intruder]\nspeed = -1.0\ndiamter = 2.0\n")
+            .unwrap_err();
+        let lines: Vec<&str> = e.lines().collect();
+        assert_eq!(lines.len(), 4, "{e}");
+        assert!(
+            lines[0].contains("unknown field `widht`")
+                || lines[0].contains("unknown field `diamter`"),
+            "{e}"
+        );
+        assert!(
+            e.contains("(did you mean `width`?)") && e.contains("(did you mean `diameter`?)"),
+            "{e}"
+        );
+        assert!(
+            e.contains(".toml:2: invalid bed parameter `grains`") || e.contains("`bed.grains`"),
+            "{e}"
+        );
+        assert!(
+            e.contains(".toml:5: invalid scene parameter `intruder.speed`"),
+            "{e}"
+        );
+        // One error: one line.
+        assert_eq!(
+            read("[intruder]\nspeed = -1.0\n")
+                .unwrap_err()
+                .lines()
+                .count(),
+            1
+        );
     }
 
     #[test]
