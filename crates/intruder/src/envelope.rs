@@ -12,7 +12,7 @@
 //! | `α` | 1 … 2.5 | finite, momentum balanced |
 //! | `μ` | 0 … 10 | finite, momentum balanced |
 //! | damping ratio ζ (viscous, α = 1) | 0 … 1.002 | undamped to critical; ζ = 4.3 unstable at t_c/50 |
-//! | `dt_fraction` | ≤ 1/50 | every extreme case ran at t_c/50 |
+//! | `dt_fraction` | ≤ 1/20 for α ≤ 1.5, ≤ 1/50 above | every extreme case ran at t_c/50, and those with α ≤ 1.5 at t_c/20 (the coarsest preset's step); at α = 2.5, t_c/20 is unstable |
 //!
 //! With `f = -γ_n m_eff v_n` and `k = E* d^{DIM-2}` for α = 1, the damping
 //! ratio of two small grains is $\zeta = \gamma_n / (2\sqrt{k/m_{\rm eff}})$,
@@ -133,7 +133,28 @@ pub fn check(spec: &ImpactSpec) -> Vec<EnvelopeWarning> {
     );
     outside("bed.law.alpha", grains.alpha, 1.0, 2.5, "1 … 2.5");
     outside("bed.law.mu", grains.mu, 0.0, 10.0, "0 … 10");
-    outside("dt_fraction", spec.dt_fraction, 0.0, 1.0 / 50.0, "≤ 0.02");
+    let alpha = spec
+        .intruder
+        .law
+        .as_ref()
+        .map_or(grains.alpha, |l| l.alpha.max(grains.alpha));
+    if alpha <= 1.5 {
+        outside(
+            "dt_fraction",
+            spec.dt_fraction,
+            0.0,
+            1.0 / 20.0,
+            "≤ 0.05 (α ≤ 1.5)",
+        );
+    } else {
+        outside(
+            "dt_fraction",
+            spec.dt_fraction,
+            0.0,
+            1.0 / 50.0,
+            "≤ 0.02 (α > 1.5; t_c/20 was unstable at α = 2.5)",
+        );
+    }
     if let Some(z) = damping_ratio(spec, grains) {
         outside(
             "bed.law damping ratio ζ",
@@ -190,6 +211,13 @@ mod tests {
             ("bed.law.mu", Box::new(|s| s.bed.law.mu = 20.0)),
             ("dt_fraction", Box::new(|s| s.dt_fraction = 0.1)),
             (
+                "dt_fraction",
+                Box::new(|s| {
+                    s.bed.law.alpha = 2.0;
+                    s.dt_fraction = 0.05
+                }),
+            ),
+            (
                 "bed.law damping ratio ζ",
                 Box::new(|s| s.bed.law.gamma_n *= 5.0),
             ),
@@ -210,6 +238,13 @@ mod tests {
             assert_eq!(w.len(), 1, "{field}: {w:?}");
             assert_eq!(w[0].field, field);
             assert!(w[0].to_string().contains(field));
+        }
+        // Every preset is inside on the paper's scene.
+        for a in crate::accuracy::Accuracy::ALL {
+            let mut s = base.clone();
+            a.apply(&mut s);
+            s.active_region = None;
+            assert!(check(&s).is_empty(), "{a}: {:?}", check(&s));
         }
         // Critical damping (4.65 × the default, extremes.rs) is inside.
         let mut s = base.clone();

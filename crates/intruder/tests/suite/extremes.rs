@@ -4,7 +4,9 @@
 //! rounding (velocity Verlet's trapezoid rule), which a silently broken
 //! integration would not give.
 //!
-//! The envelope these establish, on 300 Fig.-3a disks (D = 4 d):
+//! The envelope these establish, on 300 Fig.-3a disks (D = 4 d), each case
+//! at dt = t_c/50, and for α ≤ 1.5 also at t_c/20 (the coarsest preset's
+//! step):
 //! v0/v_b from 1e-4 to 1; an intruder 1e4 times stiffer than the grains;
 //! α = 2.5; μ = 10; normal damping from none (γ_n = 0) to critical
 //! (ζ = 1). Beyond (ζ = 4.3) the explicit dashpot goes unstable at
@@ -34,6 +36,31 @@ fn scene(bed: &BedSpec, speed_ratio: f64) -> ImpactSpec {
     spec.intruder.diameter = 4.0;
     spec.intruder.speed = speed_ratio * spec.vb();
     spec
+}
+
+/// The steps every extreme case runs at: the default t_c/50 and, for
+/// α ≤ 1.5, the coarsest preset's (`--accuracy fast`, t_c/20), so that no
+/// preset steps outside the envelope these tests establish. (At α = 2.5,
+/// t_c/20 is unstable: the contact time at the impact speed is far longer
+/// than that of the bed's resting, deeper contacts.)
+fn steps(alpha: f64) -> &'static [f64] {
+    if alpha <= 1.5 {
+        &[1.0 / 50.0, 1.0 / 20.0]
+    } else {
+        &[1.0 / 50.0]
+    }
+}
+
+/// Runs `spec` at each of [`steps`] and checks it.
+fn at_each_step(spec: &ImpactSpec, bed: &Bed<Dim2>, what: &str) {
+    for &dt in steps(spec.bed.law.alpha) {
+        let s = ImpactSpec {
+            dt_fraction: dt,
+            ..spec.clone()
+        };
+        let rec = run_impact(&s, bed, Parallelism::Threads(2)).unwrap();
+        sound(&rec, &format!("{what}, dt = t_c/{:.0}", 1.0 / dt));
+    }
 }
 
 fn make(bed: &BedSpec) -> Bed<Dim2> {
@@ -68,8 +95,8 @@ fn the_paper_bed_law_from_v0_1e_4_to_v_b() {
     let bed_spec = bed_spec(BedSpec::paper_2d(300).law);
     let bed = make(&bed_spec);
     for v in [1e-4, 1.0] {
+        at_each_step(&scene(&bed_spec, v), &bed, &format!("v0/v_b = {v}"));
         let rec = run_impact(&scene(&bed_spec, v), &bed, Parallelism::Threads(2)).unwrap();
-        sound(&rec, &format!("v0/v_b = {v}"));
         if v < 1e-3 {
             // The slow impact is the plateau: the bed holds the intruder's
             // weight (the raw peak carries the contact chatter above it:
@@ -92,8 +119,7 @@ fn contrasts_and_exponents_at_the_edges() {
         modulus: 1e4 * base.modulus,
         ..base
     });
-    let rec = run_impact(&stiff, &bed, Parallelism::Threads(2)).unwrap();
-    sound(&rec, "intruder 1e4 stiffer");
+    at_each_step(&stiff, &bed, "intruder 1e4 stiffer");
 
     // α = 2.5 and μ = 10, each on its own bed.
     for (label, law) in [
@@ -106,8 +132,7 @@ fn contrasts_and_exponents_at_the_edges() {
             Err(e) => panic!("{label}: the bed does not settle: {e}"),
         };
         for v in [0.01, 1.0] {
-            let rec = run_impact(&scene(&bs, v), &bed, Parallelism::Threads(2)).unwrap();
-            sound(&rec, &format!("{label}, v0/v_b = {v}"));
+            at_each_step(&scene(&bs, v), &bed, &format!("{label}, v0/v_b = {v}"));
         }
     }
 
@@ -123,8 +148,7 @@ fn contrasts_and_exponents_at_the_edges() {
         for v in [0.01, 1.0] {
             let mut spec = scene(&default_bed, v);
             spec.bed.law.gamma_n = gamma_n;
-            let rec = run_impact(&spec, &bed, Parallelism::Threads(2)).unwrap();
-            sound(&rec, &format!("{label}, v0/v_b = {v}"));
+            at_each_step(&spec, &bed, &format!("{label}, v0/v_b = {v}"));
         }
     }
 
