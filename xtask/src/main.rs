@@ -6,7 +6,7 @@
 //! - `tradeoff`: the speed–accuracy trade ([`tradeoff`]);
 //! - `active`: the active region's saving and error ([`active`]);
 //! - `beds`: every figure bed with its cost and metrics ([`beds`]);
-//! - `bench`: the standard benchmark scenes ([`bench`]);
+//! - `bench`: the standard benchmark scenes ([`mod@bench`]);
 //! - `lammps-laws`: the LAMMPS law table checked in LAMMPS ([`lammps_laws`]).
 
 mod active;
@@ -213,5 +213,21 @@ fn main() -> ExitCode {
             eprintln!("xtask: {e}");
             ExitCode::FAILURE
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// The README's library example is the example file that the tests
+    /// compile, character for character.
+    #[test]
+    fn the_readme_example_is_the_compiled_example() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+        let from = readme.find("```rust\n").expect("a Rust block") + "```rust\n".len();
+        let to = from + readme[from..].find("```").unwrap();
+        let example =
+            std::fs::read_to_string(root.join("crates/dem-core/examples/readme.rs")).unwrap();
+        assert_eq!(&readme[from..to], example);
     }
 }

@@ -1,5 +1,5 @@
 //! Charts: one chart type (points with error bars, lines, reference slopes
-//! and markers, on log or linear axes), drawn by [`draw`] as SVG and PNG;
+//! and markers, on log or linear axes), drawn by [`draw()`] as SVG and PNG;
 //! [`figures`] turns a study's results into its charts.
 
 pub mod draw;

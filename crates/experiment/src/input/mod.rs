@@ -78,7 +78,8 @@ const CHOICES: [(&str, &str, &[&str]); 3] = [
 ];
 
 /// `over` laid onto `into`: tables merge field by field, anything else
-/// replaces (see [`CHOICES`] for the fields a changed choice drops).
+/// replaces; a changed choice (the law's `damping` or `tangential`, the
+/// bed's `file`) drops the default's fields it makes meaningless.
 pub fn merge(into: &mut toml::Table, over: &toml::Table) {
     merge_in("", into, over);
 }

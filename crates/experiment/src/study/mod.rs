@@ -1,5 +1,5 @@
 //! A study: series of scenes (speeds × lateral positions), the fit rules,
-//! and the figures drawn from them, read from a TOML file ([`file`]).
+//! and the figures drawn from them, read from a TOML file ([`mod@file`]).
 //!
 //! Runs that differ in anything but the speed and the lateral position form
 //! a *series*; each series is one legend entry, one fit and one group of
