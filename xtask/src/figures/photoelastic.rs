@@ -15,7 +15,7 @@ use std::path::Path;
 
 use bed_prep::BedCache;
 use dem_core::Parallelism;
-use experiment::chart::{Chart, Corner, Curve, draw as plot};
+use experiment::chart::{Chart, Curve, draw as plot};
 use experiment::{run_scene, run_scene_with};
 use intruder::ImpactSpec;
 use plotters::prelude::*;
@@ -150,7 +150,6 @@ pub fn make(spec: &ImpactSpec, stem: &Path, tmp: &Path) -> Result<String, String
                 )
             })
             .collect(),
-        legend: Corner::UpperRight,
         ..Chart::default()
     };
     plot::register_font()?;

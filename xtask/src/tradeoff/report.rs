@@ -1,6 +1,6 @@
 //! The trade-off's charts and `TRADEOFF.md`.
 
-use experiment::chart::{Chart, Corner, Curve};
+use experiment::chart::{Chart, Curve};
 use intruder::accuracy::Accuracy;
 
 use super::{Family, Measured, dt_fractions, families, preset};
@@ -85,7 +85,6 @@ pub(super) fn chart(m: &Measured) -> Chart {
         log_y: true,
         curves,
         hlines: vec![(1.0, "1 %".into()), (0.1, "0.1 %".into())],
-        legend: Corner::LowerLeft,
         ..Chart::default()
     }
 }

@@ -4,7 +4,7 @@ use scaling_fit::Groups;
 use scaling_fit::protocol::SeriesFit;
 
 use super::plots;
-use super::{Chart, Corner, Curve, Mark};
+use super::{Chart, Curve, Mark};
 use crate::Results;
 use crate::store::{RunSummary, Trace};
 use crate::study::{Figure, Plot, Study};
@@ -17,42 +17,86 @@ fn unit_names(study: &Study) -> (String, &'static str) {
     )
 }
 
-/// Points with ± sd bars (only where an ensemble gives an sd).
-pub(super) fn curve(label: &str, pts: impl Iterator<Item = (f64, f64, f64)>) -> Curve {
+/// A series' points `(x, mean, sd)` with bars: the range of its `runs`
+/// at each `x` when given (every run also drawn, small), else the log-safe
+/// interval `mean / (1 + sd/mean) … mean (1 + sd/mean)`; a point of one run
+/// has no bar. Its style is its label's, the same in every chart.
+pub(super) fn curve(
+    label: &str,
+    pts: impl Iterator<Item = (f64, f64, f64)>,
+    runs: Vec<(f64, f64)>,
+) -> Curve {
     let mut c = Curve {
         label: label.to_string(),
+        style: Some(super::style_of(label)),
         ..Curve::default()
     };
-    let mut errs = Vec::new();
     for (x, y, sd) in pts {
         c.points.push((x, y));
-        errs.push(if sd.is_finite() && sd < y {
-            (y - sd, y + sd)
+        let here: Vec<f64> = runs
+            .iter()
+            .filter(|r| (r.0 / x - 1.0).abs() < 1e-9)
+            .map(|r| r.1)
+            .collect();
+        let bar = if here.len() > 1 {
+            let lo = here.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = here.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            (lo, hi)
+        } else if here.is_empty() && sd.is_finite() && y > 0.0 {
+            let r = 1.0 + sd / y;
+            (y / r, y * r)
         } else {
             (y, y)
-        });
+        };
+        c.errors.push(bar);
     }
-    c.errors = errs;
+    c.runs = runs;
     c
 }
 
-/// A reference slope through the middle of the fitted points of the first
-/// series that has them.
+/// The x range of the points the fits used (every series), if any.
+pub(super) fn fit_window(fits: &[SeriesFit]) -> Option<(f64, f64)> {
+    let used = fits
+        .iter()
+        .filter(|f| f.force.is_some())
+        .flat_map(|f| f.points.iter().filter(|p| !p.plateau && !p.above_range))
+        .map(|p| p.speed_ratio);
+    let (lo, hi) = used.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+        (a.min(x), b.max(x))
+    });
+    (lo.is_finite() && hi > lo).then_some((lo, hi))
+}
+
+/// Where a reference slope is anchored: at the middle (geometric) of the
+/// fit window, on the first fitted series' power law there, so that the
+/// paper's slope and the data are compared across the window, not at one
+/// end of it.
 pub(super) fn anchor(fits: &[SeriesFit], force: bool) -> (f64, f64) {
-    for f in fits {
-        let used: Vec<_> = f
-            .points
+    let Some((lo, hi)) = fit_window(fits) else {
+        return fits
             .iter()
-            .filter(|p| !p.plateau && !p.above_range)
-            .collect();
-        if let Some(p) = used.get(used.len() / 2) {
-            return (
-                p.speed_ratio,
-                if force { p.force_mean } else { p.time_mean },
-            );
+            .flat_map(|f| f.points.first())
+            .map(|p| {
+                (
+                    p.speed_ratio,
+                    if force { p.force_mean } else { p.time_mean },
+                )
+            })
+            .next()
+            .unwrap_or((0.1, 0.01));
+    };
+    let x = (lo * hi).sqrt();
+    let fit = fits.iter().find_map(|f| {
+        if force {
+            f.force.as_ref()
+        } else {
+            f.time.as_ref()
         }
+    });
+    match fit {
+        Some(p) => (x, p.prefactor * x.powf(p.exponent)),
+        None => (x, 1.0),
     }
-    (0.1, 0.01)
 }
 
 /// The chart of `figure` (not [`Plot::Traces`]: see [`trace_panels`]),
@@ -139,7 +183,6 @@ pub fn trace_chart(title: &str, s: &RunSummary, tr: &Trace) -> Chart {
         title: format!("{title} (ended: {})", s.stop.name()),
         x_label: "(t − t0) v_b / D".into(),
         y_label: "F / F_max".into(),
-        legend: Corner::UpperRight,
         ..Chart::default()
     };
     c.curves.push(Curve {

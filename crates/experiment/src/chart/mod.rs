@@ -1,9 +1,28 @@
 //! Charts: one chart type (points with error bars, lines, reference slopes
-//! and markers, on log or linear axes), drawn by [`draw()`] as SVG and PNG;
-//! [`figures`] turns a study's results into its charts.
+//! and markers, on log or linear axes, the legend beside the data), drawn
+//! by [`draw()`] as SVG and PNG; [`figures`] turns a study's results into its
+//! charts, each series in one colour and marker across every figure
+//! ([`style_of`]).
+
+/// The style index of a series label: the same label gets the same colour
+/// and marker in every chart this process draws (first come, first
+/// served).
+pub fn style_of(label: &str) -> usize {
+    use std::sync::Mutex;
+    static STYLES: Mutex<Vec<String>> = Mutex::new(Vec::new());
+    let mut styles = STYLES.lock().unwrap_or_else(|e| e.into_inner());
+    match styles.iter().position(|l| l == label) {
+        Some(k) => k,
+        None => {
+            styles.push(label.to_string());
+            styles.len() - 1
+        }
+    }
+}
 
 pub mod draw;
 pub mod figures;
+mod panel;
 mod plots;
 
 pub use draw::{draw, draw_grid};
@@ -20,8 +39,13 @@ pub struct Curve {
     /// Drawn as a line instead of markers.
     pub line: bool,
     /// A horizontal plateau drawn dotted in the curve's colour (e.g. its
-    /// series' `M g`), without a legend entry.
+    /// series' `M g`).
     pub plateau: Option<f64>,
+    /// Each run behind the points, drawn as small hollow marks.
+    pub runs: Vec<(f64, f64)>,
+    /// Its colour and marker, the same wherever the series appears
+    /// (`None`: by its place in the chart).
+    pub style: Option<usize>,
 }
 
 /// A reference power law `y = y0 (x/x0)^slope`, dashed.
@@ -71,22 +95,8 @@ pub struct Chart {
     pub hlines: Vec<(f64, String)>,
     /// Vertical reference lines `(x, label)`.
     pub vlines: Vec<(f64, String)>,
-    /// Where the legend goes.
-    pub legend: Corner,
+    /// A shaded x range `(from, to, legend entry)`, e.g. the fit window.
+    pub band: Option<(f64, f64, String)>,
     /// A fixed y range (error bars beyond it are cut at the frame).
     pub y_range: Option<(f64, f64)>,
-}
-
-/// A legend position.
-#[derive(Copy, Clone, Debug, Default)]
-pub enum Corner {
-    /// Upper left (the default: rising data).
-    #[default]
-    UpperLeft,
-    /// Lower left (falling data).
-    LowerLeft,
-    /// Upper right.
-    UpperRight,
-    /// Lower right.
-    LowerRight,
 }

@@ -1,14 +1,32 @@
 //! One function per kind of figure ([`crate::study::Plot`]), each filling
 //! a [`Chart`] from the study's results and fits.
 
-use super::figures::{View, added_mass, anchor, curve, trace_panels};
-use super::{Chart, Corner, Curve, Slope};
+use super::figures::{View, added_mass, anchor, curve, fit_window, trace_panels};
+use super::{Chart, Curve, Slope};
+use crate::Results;
+use crate::store::RunSummary;
 use crate::study::{Model, Plot};
+
+/// Every finished run of series `k`, as `(x, y)`.
+fn runs_of(results: &Results, k: usize, xy: impl Fn(&RunSummary) -> (f64, f64)) -> Vec<(f64, f64)> {
+    results
+        .get(k)
+        .map(|done| done.iter().filter_map(|o| o.finished()).map(&xy).collect())
+        .unwrap_or_default()
+}
+
+/// Shades the fit window.
+fn shade(c: &mut Chart, fits: &[scaling_fit::protocol::SeriesFit]) {
+    if let Some((a, b)) = fit_window(fits) {
+        c.band = Some((a, b, "fit window: the speeds the fits use".into()));
+    }
+}
 
 pub(super) fn force(c: &mut Chart, v: &View<'_>) {
     let View {
         figure,
         study,
+        results,
         fits,
         force_label,
         ..
@@ -22,12 +40,13 @@ pub(super) fn force(c: &mut Chart, v: &View<'_>) {
         .filter_map(|f| f.points.first().map(|p| p.weight))
         .collect();
     let differ = weights.windows(2).any(|w| (w[0] / w[1] - 1.0).abs() > 1e-9);
-    for f in fits {
+    for (i, f) in fits.iter().enumerate() {
         let mut k = curve(
             &f.series,
             f.points
                 .iter()
                 .map(|p| (p.speed_ratio, p.force_mean, p.force_sd)),
+            runs_of(results, i, |s| (s.speed_ratio, s.force)),
         );
         // Each series' own plateau M g (dotted, its colour) when
         // the series differ in it.
@@ -36,6 +55,7 @@ pub(super) fn force(c: &mut Chart, v: &View<'_>) {
         }
         c.curves.push(k);
     }
+    shade(c, fits);
     let through = anchor(fits, true);
     c.slopes.push(Slope {
         label: "paper: 4/3".into(),
@@ -75,6 +95,7 @@ pub(super) fn si(c: &mut Chart, v: &View<'_>) {
     let View {
         figure,
         study,
+        results,
         fits,
         ..
     } = *v;
@@ -83,11 +104,8 @@ pub(super) fn si(c: &mut Chart, v: &View<'_>) {
     c.y_label = if force { "F_max (N)" } else { "t_max (s)" }.into();
     c.log_x = true;
     c.log_y = true;
-    if !force {
-        c.legend = Corner::LowerLeft;
-    }
     let mut through = None;
-    for (f, series) in fits.iter().zip(&study.series) {
+    for (i, (f, series)) in fits.iter().zip(&study.series).enumerate() {
         let Some(scene) = series.scenes.first() else {
             continue;
         };
@@ -102,6 +120,10 @@ pub(super) fn si(c: &mut Chart, v: &View<'_>) {
                     (p.time_mean, p.time_sd)
                 };
                 (p.speed_ratio * g.vb, m * unit, sd * unit)
+            }),
+            runs_of(results, i, |s| {
+                let y = if force { s.f_max_raw } else { s.t_max_raw };
+                (s.speed_ratio * g.vb, y)
             }),
         );
         if force {
@@ -124,20 +146,21 @@ pub(super) fn si(c: &mut Chart, v: &View<'_>) {
 }
 
 pub(super) fn time(c: &mut Chart, v: &View<'_>) {
-    let View { fits, .. } = *v;
+    let View { results, fits, .. } = *v;
     c.x_label = "v0 / v_b".into();
     c.y_label = "t_max v_b / D".into();
     c.log_x = true;
     c.log_y = true;
-    c.legend = Corner::LowerLeft;
-    for f in fits {
+    for (i, f) in fits.iter().enumerate() {
         c.curves.push(curve(
             &f.series,
             f.points
                 .iter()
                 .map(|p| (p.speed_ratio, p.time_mean, p.time_sd)),
+            runs_of(results, i, |s| (s.speed_ratio, s.time)),
         ));
     }
+    shade(c, fits);
     c.slopes.push(Slope {
         label: "paper: −2/3".into(),
         slope: -2.0 / 3.0,
@@ -159,6 +182,7 @@ pub(super) fn force_vs_density(c: &mut Chart, v: &View<'_>) {
     c.log_x = true;
     c.log_y = true;
     let mut pts = Vec::new();
+    let mut runs = Vec::new();
     for (series, done) in study.series.iter().zip(results) {
         let Some(top) = done
             .iter()
@@ -175,6 +199,7 @@ pub(super) fn force_vs_density(c: &mut Chart, v: &View<'_>) {
             .map(|s| s.force)
             .collect();
         let density = series.scenes[0].intruder.density / series.scenes[0].bed.density;
+        runs.extend(f.iter().map(|y| (density, *y)));
         let n = f.len() as f64;
         let mean = f.iter().sum::<f64>() / n;
         let sd = if f.len() > 1 {
@@ -188,6 +213,7 @@ pub(super) fn force_vs_density(c: &mut Chart, v: &View<'_>) {
     c.curves.push(curve(
         &format!("{dim}, at each series' top speed"),
         pts.into_iter(),
+        runs,
     ));
 }
 
@@ -197,7 +223,6 @@ pub(super) fn running(c: &mut Chart, v: &View<'_>) {
     c.y_label = "local exponent d ln F_max / d ln v0 (and of t_max)".into();
     // A window of three single runs has one degree of freedom (t =
     // 12.7): the range is fixed so that the exponents stay readable.
-    c.legend = Corner::LowerRight;
     c.y_range = Some((-3.0, 3.5));
     c.log_x = true;
     for f in fits {
@@ -340,16 +365,20 @@ pub(super) fn boundary(c: &mut Chart, v: &View<'_>) {
         let Some(reference) = by.last().map(|x| stats(&x.1).0) else {
             continue;
         };
+        let runs = by
+            .iter()
+            .flat_map(|(w, f)| f.iter().map(move |y| (*w, y / reference)))
+            .collect();
         c.curves.push(curve(
             &series.label,
             by.iter().map(|(w, f)| {
                 let (m, sd) = stats(f);
                 (*w, m / reference, sd / reference)
             }),
+            runs,
         ));
     }
     c.hlines.push((1.0, "no dependence on the bed".into()));
-    c.legend = Corner::LowerLeft;
 }
 
 /// Drawn as panels by `trace_panels`; as one chart: every trace.
