@@ -44,15 +44,11 @@ fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
     }
 }
 
-/// A tick label, the one labeller of every chart: on a log axis each power
-/// of ten once (`0.001` … `1000` written out, `1e-5` beyond) and the other
-/// ticks blank, or, on an axis spanning under two decades, 1, 2 and 5 times
-/// each power of ten; on a linear axis up to four decimals.
-pub(super) fn tick(v: f64, log: bool) -> String {
-    tick_over(v, log, f64::INFINITY)
-}
-
-/// [`tick`] on an axis spanning `decades`.
+/// A tick label on an axis spanning `decades`, the one labeller of every
+/// chart: on a log axis each power of ten once (`0.001` … `1000` written
+/// out, `1e-5` beyond) and the other ticks blank, or, on an axis spanning
+/// under two decades, 1, 2 and 5 times each power of ten; on a linear axis
+/// up to four decimals.
 pub(super) fn tick_over(v: f64, log: bool, decades: f64) -> String {
     if log {
         let e = v.log10().floor();
@@ -198,6 +194,11 @@ pub fn on<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// On an axis of many decades.
+    fn tick(v: f64, log: bool) -> String {
+        tick_over(v, log, f64::INFINITY)
+    }
 
     #[test]
     fn log_ticks_label_each_decade_once() {
