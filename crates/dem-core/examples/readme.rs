@@ -1,7 +1,7 @@
-// The README's library example, as it is printed there (a test checks that
-// the two are the same text): a contact law defined outside the library and
-// run by the engine. Its only dependency is `dem-core` (which re-exports
-// `contact-laws`); run it with `cargo run -p dem-core --example readme`.
+//! The README's library example, as it is printed there (a test checks that
+//! the two are the same text): a contact law defined outside the library and
+//! run by the engine. Its only dependency is `dem-core` (which re-exports
+//! `contact-laws`); run it with `cargo run -p dem-core --example readme`.
 use std::ops::ControlFlow;
 
 use dem_core::contact_laws::{ContactForce, ContactInput, ContactLaw, Space};
