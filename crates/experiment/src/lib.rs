@@ -10,6 +10,7 @@
 //! | the one batch runner: jobs, shards, progress | [`batch`] |
 //! | the results table, typed, CSV and JSON | [`table`] |
 //! | the fits, by `scaling_fit::protocol` | [`fit`] |
+//! | the exponent under alternative fit rules | [`sensitivity`] |
 //! | charts (SVG and PNG) and the report's text | [`chart`], [`report`] |
 //! | a study end to end: run, table, fits, figures, report | [`run_study`] |
 //!
@@ -38,6 +39,7 @@ pub mod fit;
 pub mod input;
 pub mod report;
 pub mod run;
+pub mod sensitivity;
 pub mod store;
 pub mod study;
 pub mod table;

@@ -83,7 +83,74 @@ pub fn protocol(rules: &Rules) -> String {
         rules.upper_speed,
         rules.bootstrap,
         rules.window
+    ) + &format!(
+        "- **Alternative fit rules**, declared before they were run, to show which conclusions depend on the rule (`experiment::sensitivity`): (a) only runs whose largest overlap stayed below {} d and whose F_max is above {} M g; (b) the fixed window {} ≤ v0/v_b ≤ {}, no plateau rule; (c) the local exponent of the running fit nearest v0/v_b = {}; (d) the primary fit again without each of its speeds in turn, giving the range of the exponent.\n",
+        crate::sensitivity::OVERLAP_CUT,
+        crate::sensitivity::WEIGHT_CUT,
+        crate::sensitivity::WINDOW.0,
+        crate::sensitivity::WINDOW.1,
+        crate::sensitivity::LOCAL_AT,
     )
+}
+
+/// The F_max exponent of every fitted series under the primary rule and
+/// each alternative (see [`crate::sensitivity`]), with whether 4/3 lies in
+/// every interval.
+pub fn sensitivity(sections: &[Section]) -> String {
+    use crate::sensitivity::{Exponent, inside_every, series_sensitivity};
+    let mut s = String::from(
+        "## How the exponent depends on the fit rule\n\n| study | series | primary | (a) overlap < 0.3 d, F_max > 10 M g | (b) 0.02–0.3 v_b | (c) local, nearest 0.1 v_b | (d) leave one speed out | 4/3 in every interval |\n|---|---|---|---|---|---|---|---|\n",
+    );
+    let cell = |e: &Option<Exponent>| match e {
+        Some(e) if e.ci95[0].is_finite() => {
+            format!(
+                "{:.3} [{:.3}, {:.3}] ({})",
+                e.value, e.ci95[0], e.ci95[1], e.used
+            )
+        }
+        Some(e) => format!("{:.3} ({})", e.value, e.used),
+        None => "no fit".into(),
+    };
+    for sec in sections.iter().filter(|x| x.study.fitted) {
+        let rows: Vec<crate::table::Row> = sec
+            .study
+            .series
+            .iter()
+            .zip(&sec.results)
+            .flat_map(|(series, done)| {
+                done.iter()
+                    .filter_map(|o| o.finished())
+                    .map(|r| crate::table::Row::of(&series.label, r))
+            })
+            .collect();
+        for series in &sec.study.series {
+            let x = series_sensitivity(&rows, &series.label, &sec.study.rules);
+            let local = x
+                .local
+                .map(|(at, e)| format!("{} at {at:.3}", cell(&Some(e))))
+                .unwrap_or_else(|| "none".into());
+            let loo = x
+                .leave_one_out
+                .map(|[a, b]| format!("{a:.3} … {b:.3}"))
+                .unwrap_or_else(|| "–".into());
+            let every = match inside_every(&x, 4.0 / 3.0) {
+                Some(true) => "yes",
+                Some(false) => "no",
+                None => "no interval",
+            };
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {} | {} | {local} | {loo} | {every} |",
+                sec.study.name,
+                series.label,
+                cell(&x.primary),
+                cell(&x.overlap_cut),
+                cell(&x.fixed_window),
+            );
+        }
+    }
+    s.push_str("\nIn brackets the 95 % interval, in parentheses the points (or, for (c), the runs) behind it.\n");
+    s
 }
 
 /// The exponent table of the fitted studies and the sentences derived from

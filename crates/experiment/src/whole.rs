@@ -182,6 +182,8 @@ pub fn write_study(done: &Done, out: &Path) -> Result<Vec<PathBuf>, Error> {
         report::protocol(&done.study.rules),
         if done.study.fitted {
             report::exponents(std::slice::from_ref(&sec))
+                + "\n"
+                + &report::sensitivity(std::slice::from_ref(&sec))
         } else {
             String::new()
         },

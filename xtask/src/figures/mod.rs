@@ -283,6 +283,8 @@ fn assemble(
         })
         .collect();
     s.push_str(&report::exponents(&fitted));
+    s.push('\n');
+    s.push_str(&report::sensitivity(&fitted));
     for e in extra {
         s.push_str(&format!(
             "\n## {}\n\n![{}]({}.png)\n\n{} ([SVG]({}.svg))\n\n",
