@@ -131,7 +131,7 @@ impl BedCache {
                     _ => {
                         let b = settle::<S>(&parent, parallelism, &mut progress)?;
                         b.save(&self.path(&parent))?;
-                        b
+                        self.reread::<S>(&parent, b)?
                     }
                 };
                 crate::tile::tile_bed::<S>(&made, spec, parallelism, &mut progress)?
@@ -139,7 +139,21 @@ impl BedCache {
             None => settle::<S>(spec, parallelism, progress)?,
         };
         bed.save(&self.path(spec))?;
-        Ok((bed, origin))
+        Ok((self.reread::<S>(spec, bed)?, origin))
+    }
+
+    /// The bed of `spec` as its file holds it, just after `made` was saved
+    /// there: every run then starts from the same state, whether the bed
+    /// was made in this process or read back later (the file's encoding of
+    /// a state and the state itself can differ in the last bit).
+    fn reread<S: Space>(&self, spec: &BedSpec, made: Bed<S>) -> Result<Bed<S>, BedError> {
+        let steps = made.metrics.steps;
+        drop(made);
+        let mut bed = self.get::<S>(spec)?.ok_or_else(|| {
+            crate::error::file_error(&self.path(spec), "not found right after it was written")
+        })?;
+        bed.metrics.steps = steps;
+        Ok(bed)
     }
 
     /// The bed of `spec`, generated ([`BedCache::get_or_make`]) or read from

@@ -17,6 +17,30 @@ fn small_scene() -> ImpactSpec {
     spec
 }
 
+/// Regression: the first run after a bed was made in the process, and a
+/// run on the same bed read back from the cache, are the same run (they
+/// differed in the 15th digit while the first one used the bed as settled,
+/// not as its file holds it).
+#[test]
+fn a_freshly_made_bed_and_its_cached_file_give_the_same_run() {
+    let dir = super::tmp("fresh-bed");
+    let cache = BedCache::new(dir.join("beds"));
+    let spec = small_scene();
+    let first = run_scene(&spec, &cache, Parallelism::Threads(2), |_| {}).unwrap();
+    let again = run_scene(&spec, &cache, Parallelism::Threads(2), |_| {}).unwrap();
+    let k = first
+        .samples
+        .iter()
+        .zip(&again.samples)
+        .position(|(a, b)| a != b);
+    assert!(
+        k.is_none() && first.samples.len() == again.samples.len(),
+        "the runs differ from step {k:?}"
+    );
+    assert_eq!(first.peak, again.peak);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn a_scene_runs_from_data_and_its_store_resumes_only_the_same_run() {
     let dir = super::tmp("store");
