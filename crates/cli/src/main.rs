@@ -124,7 +124,11 @@ enum Command {
 /// alternatives and the fields each takes (TOML comments: the file still
 /// reads back to the same scene).
 fn annotate_law_choices(toml: &str) -> String {
-    const NOTES: [(&str, &str); 3] = [
+    const NOTES: [(&str, &str); 4] = [
+        (
+            "speed = ",
+            "# speed: v0 in scene units (the default is 0.1 v_b); or give `speed_ratio = v0/v_b` instead",
+        ),
         (
             "damping = ",
             "# damping: \"viscous\" (gamma_n, rate) | \"hertz-viscous\" (gamma_n; alpha = 1.5, LAMMPS \

@@ -9,10 +9,12 @@
 //! diameter = 14.0
 //! ```
 //!
-//! is a whole scene. `accuracy = "fast" | "balanced" | "precise"` is a
-//! field of the file (not of the scene): it sets the time step and the
-//! active region ([`intruder::accuracy`]), and contradicts a `dt_fraction`
-//! given beside it. Every error is one line, `file:line: what is wrong`.
+//! is a whole scene. Two fields belong to the file, not to the scene:
+//! `accuracy = "fast" | "balanced" | "precise"` sets the time step and the
+//! active region ([`intruder::accuracy`]) and contradicts a `dt_fraction`
+//! given beside it; `[intruder] speed_ratio = 0.1` gives the impact speed as
+//! `v0/v_b` instead of `speed` (in scene units). Every error is one line,
+//! `file:line: what is wrong`.
 //!
 //! ```
 //! let dir = std::env::temp_dir().join(format!("experiment-doc-scene-{}", std::process::id()));
@@ -181,6 +183,7 @@ pub fn read_scene(path: Option<&Path>) -> Result<ImpactSpec, Error> {
 pub fn scene_from_text(text: &str, path: &Path) -> Result<ImpactSpec, Error> {
     let mut table: toml::Table = toml_file::parse(text, path).map_err(Error::Input)?;
     let accuracy = take_accuracy(&mut table, text, path)?;
+    let speed_ratio = take_speed_ratio(&mut table, text, path)?;
     let mut lines = Vec::new();
     let spec = loop {
         match scene_over(&default_scene(), &table, text, path, "") {
@@ -200,6 +203,9 @@ pub fn scene_from_text(text: &str, path: &Path) -> Result<ImpactSpec, Error> {
         if let Some(a) = accuracy {
             a.apply(&mut spec);
         }
+        if let Some(r) = speed_ratio {
+            spec.intruder.speed = r * spec.vb();
+        }
         let room = errors::MAX_ERRORS - lines.len();
         lines.extend(
             errors::range_error_lines(&spec, text, path, "")
@@ -211,6 +217,39 @@ pub fn scene_from_text(text: &str, path: &Path) -> Result<ImpactSpec, Error> {
         }
     }
     Err(Error::Input(lines.join("\n")))
+}
+
+/// Takes `intruder.speed_ratio` (the impact speed as `v0/v_b`, a field of
+/// the file, not of the scene) out of `table`; with `intruder.speed` also
+/// given, the two contradict.
+pub fn take_speed_ratio(
+    table: &mut toml::Table,
+    text: &str,
+    path: &Path,
+) -> Result<Option<f64>, Error> {
+    let Some(intruder) = table.get_mut("intruder").and_then(|t| t.as_table_mut()) else {
+        return Ok(None);
+    };
+    let Some(value) = intruder.remove("speed_ratio") else {
+        return Ok(None);
+    };
+    let line = toml_file::locate(text, "intruder.speed_ratio").unwrap_or(1);
+    let at = format!("{}:{line}", path.display());
+    let r = value
+        .as_float()
+        .or_else(|| value.as_integer().map(|i| i as f64))
+        .filter(|r| r.is_finite() && *r > 0.0)
+        .ok_or_else(|| {
+            Error::Input(format!(
+                "{at}: invalid scene parameter `intruder.speed_ratio` = {value}: must be finite and > 0 (v0/v_b)"
+            ))
+        })?;
+    if intruder.contains_key("speed") {
+        return Err(Error::Input(format!(
+            "{at}: `intruder.speed_ratio` and `intruder.speed` both set the impact speed: give one"
+        )));
+    }
+    Ok(Some(r))
 }
 
 /// Takes the file's `accuracy` field out of `table` (it is not a scene
@@ -315,6 +354,19 @@ mod tests {
                 .lines()
                 .count(),
             1
+        );
+    }
+
+    #[test]
+    fn the_speed_can_be_given_as_a_ratio_of_v_b() {
+        let s = read("[intruder]\nspeed_ratio = 0.3\n").unwrap();
+        assert!((s.intruder.speed / s.vb() - 0.3).abs() < 1e-15);
+        let e = read("[intruder]\nspeed_ratio = 0.3\nspeed = 1.0\n").unwrap_err();
+        assert!(e.contains("both set the impact speed"), "{e}");
+        let e = read("[intruder]\nspeed_ratio = -1\n").unwrap_err();
+        assert!(
+            e.contains(".toml:2: invalid scene parameter `intruder.speed_ratio`"),
+            "{e}"
         );
     }
 
