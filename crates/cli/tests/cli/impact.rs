@@ -58,13 +58,13 @@ fn impact_runs_and_writes_its_outputs() {
         "the default scene is in the envelope: {t}"
     );
 
-    // A step beyond the tested t_c/50 runs, with a warning naming the bound.
+    // A step beyond the tested t_c/20 runs, with a warning naming the bound.
     let coarse = dir.join("coarse.toml");
     let text_scene = std::fs::read_to_string(&scene).unwrap();
     assert!(text_scene.contains("dt_fraction = 0.02\n"), "{text_scene}");
     std::fs::write(
         &coarse,
-        text_scene.replacen("dt_fraction = 0.02\n", "dt_fraction = 0.025\n", 1),
+        text_scene.replacen("dt_fraction = 0.02\n", "dt_fraction = 0.06\n", 1),
     )
     .unwrap();
     let out = bin()
@@ -76,7 +76,7 @@ fn impact_runs_and_writes_its_outputs() {
     let t = text(&out);
     assert!(out.status.success(), "{t}");
     assert!(
-        t.contains("warning: outside the tested envelope: dt_fraction = 2.5"),
+        t.contains("warning: outside the tested envelope: dt_fraction = 6.0"),
         "{t}"
     );
 

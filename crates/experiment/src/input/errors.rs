@@ -79,8 +79,52 @@ pub fn range_errors(spec: &ImpactSpec) -> Vec<ImpactError> {
         if crate::study::set_path(&mut json, &field, fallback).is_err() {
             break;
         }
+        fall_back_dependents(&mut json, &default, &field);
     }
     out
+}
+
+/// With `field` a choice put back to its default (see [`super::CHOICES`]),
+/// its dependent fields go back to the default's too, so that no later
+/// error follows from the fallback rather than from the file.
+fn fall_back_dependents(json: &mut serde_json::Value, default: &serde_json::Value, field: &str) {
+    let (parent, key) = field.rsplit_once('.').unwrap_or(("", field));
+    let table = parent.rsplit('.').next().unwrap_or(parent);
+    let Some(dependents) = super::CHOICES
+        .iter()
+        .find(|(name, choice, _)| *name == table && *choice == key)
+        .map(|(_, _, d)| *d)
+    else {
+        return;
+    };
+    let walk = |v: &serde_json::Value| {
+        if parent.is_empty() {
+            Some(v.clone())
+        } else {
+            at(v, parent).cloned()
+        }
+    };
+    let Some(defaults) = walk(default) else {
+        return;
+    };
+    let node = if parent.is_empty() {
+        Some(json)
+    } else {
+        parent.split('.').try_fold(json, |v, k| v.get_mut(k))
+    };
+    let Some(serde_json::Value::Object(obj)) = node else {
+        return;
+    };
+    for d in dependents {
+        match defaults.get(*d) {
+            Some(v) => {
+                obj.insert((*d).to_string(), v.clone());
+            }
+            None => {
+                obj.remove(*d);
+            }
+        }
+    }
 }
 
 /// The lines of the range errors of `spec`, read from the file `text` at

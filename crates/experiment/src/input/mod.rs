@@ -358,6 +358,16 @@ mod tests {
     }
 
     #[test]
+    fn a_refused_choice_does_not_report_its_dependents_too() {
+        // Mindlin in 2D is one error; its `poisson` is not a second one
+        // (that would only follow from putting `tangential` back to linear).
+        let e = read("[bed.law]\nalpha = 1.5\nmu = 0.5\ntangential = \"mindlin\"\npoisson = 0.3\n")
+            .unwrap_err();
+        assert_eq!(e.lines().count(), 1, "{e}");
+        assert!(e.contains("`bed.law.tangential`"), "{e}");
+    }
+
+    #[test]
     fn the_speed_can_be_given_as_a_ratio_of_v_b() {
         let s = read("[intruder]\nspeed_ratio = 0.3\n").unwrap();
         assert!((s.intruder.speed / s.vb() - 0.3).abs() < 1e-15);
