@@ -5,7 +5,9 @@
 use std::ops::ControlFlow;
 
 use contact_laws::{ContactLaw, LawVisitor};
-use dem_core::{Config, Domain, Parallelism, Particles, SavedHistory, Simulation, Space};
+use dem_core::{
+    Config, Dim2, Dim3, Domain, Parallelism, Particles, SavedHistory, Simulation, Space,
+};
 
 use crate::Bed;
 use crate::error::BedError;
@@ -42,9 +44,60 @@ pub(crate) enum Start<S: Space> {
     },
 }
 
-/// Runs the protocol from `start` under the spec's law (one instance per
-/// space: the progress callback is behind a reference).
+/// Runs the protocol from `start` under the spec's law, on the concrete
+/// space: the engine's instances are compiled here once (the progress
+/// callback behind a reference), not again in every crate that makes a bed
+/// (see [`dem_core::concrete`]).
 pub(crate) fn finish_with<S: Space>(
+    spec: &BedSpec,
+    start: Start<S>,
+    parallelism: Parallelism,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<Bed<S>, BedError> {
+    use dem_core::concrete::cast;
+    let same = "a bed of the start's space";
+    let start = match cast::<_, Start<Dim2>>(start) {
+        Ok(start) => {
+            let bed = finish_2d(spec, start, parallelism, progress)?;
+            return Ok(cast(bed).unwrap_or_else(|_| unreachable!("{same}")));
+        }
+        Err(start) => start,
+    };
+    match cast::<_, Start<Dim3>>(start) {
+        Ok(start) => {
+            let bed = finish_3d(spec, start, parallelism, progress)?;
+            Ok(cast(bed).unwrap_or_else(|_| unreachable!("{same}")))
+        }
+        Err(_) => Err(crate::error::invalid(
+            "dimension",
+            S::DIM,
+            "a space of the engine (Dim2 or Dim3)",
+        )),
+    }
+}
+
+#[inline(never)]
+fn finish_2d(
+    spec: &BedSpec,
+    start: Start<Dim2>,
+    parallelism: Parallelism,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<Bed<Dim2>, BedError> {
+    finish_in(spec, start, parallelism, progress)
+}
+
+#[inline(never)]
+fn finish_3d(
+    spec: &BedSpec,
+    start: Start<Dim3>,
+    parallelism: Parallelism,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<Bed<Dim3>, BedError> {
+    finish_in(spec, start, parallelism, progress)
+}
+
+/// Runs the protocol from `start` under the spec's law.
+fn finish_in<S: Space>(
     spec: &BedSpec,
     start: Start<S>,
     parallelism: Parallelism,

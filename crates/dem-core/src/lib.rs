@@ -54,6 +54,7 @@
 
 pub mod active;
 mod colour;
+pub mod concrete;
 pub mod domain;
 pub mod error;
 mod forces;

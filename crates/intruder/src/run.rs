@@ -18,7 +18,7 @@ use std::ops::ControlFlow;
 
 use bed_prep::Bed;
 use contact_laws::{ContactLaw, LawVisitor};
-use dem_core::{Parallelism, Simulation, Space};
+use dem_core::{Dim2, Dim3, Parallelism, Simulation, Space};
 
 use crate::early::EarlyRule;
 use crate::error::ImpactError;
@@ -82,12 +82,64 @@ pub fn run_impact_with<S: Space>(
     visit(spec, bed, None, parallelism, snapshots)
 }
 
-/// Runs the impact under the scene's kind table (checked scene and bed;
-/// `owned`: the bed's grains and springs, lent instead of copied).
+/// The bed's grains and springs, lent to a run instead of copied.
+type Owned<S> = Option<(dem_core::Particles<S>, dem_core::SavedHistory)>;
+
+/// Runs the impact (checked scene and bed) on the concrete space, so that
+/// the engine's instances are compiled here once, not again in every crate
+/// that calls [`run_impact`] (see [`dem_core::concrete`]).
 fn visit<S: Space>(
     spec: &ImpactSpec,
     bed: &Bed<S>,
-    owned: Option<(dem_core::Particles<S>, dem_core::SavedHistory)>,
+    owned: Owned<S>,
+    parallelism: Parallelism,
+    snapshots: Option<Snapshots<'_>>,
+) -> Result<ImpactRecord, ImpactError> {
+    use dem_core::concrete::cast;
+    let any: &dyn std::any::Any = bed;
+    let same = "the grains are of the bed's space";
+    if let Some(bed) = any.downcast_ref() {
+        let owned = cast(owned).unwrap_or_else(|_| unreachable!("{same}"));
+        return visit_2d(spec, bed, owned, parallelism, snapshots);
+    }
+    if let Some(bed) = any.downcast_ref() {
+        let owned = cast(owned).unwrap_or_else(|_| unreachable!("{same}"));
+        return visit_3d(spec, bed, owned, parallelism, snapshots);
+    }
+    Err(crate::error::invalid(
+        "bed.dimension",
+        S::DIM,
+        "a space of the engine (Dim2 or Dim3)",
+    ))
+}
+
+#[inline(never)]
+fn visit_2d(
+    spec: &ImpactSpec,
+    bed: &Bed<Dim2>,
+    owned: Owned<Dim2>,
+    parallelism: Parallelism,
+    snapshots: Option<Snapshots<'_>>,
+) -> Result<ImpactRecord, ImpactError> {
+    visit_in(spec, bed, owned, parallelism, snapshots)
+}
+
+#[inline(never)]
+fn visit_3d(
+    spec: &ImpactSpec,
+    bed: &Bed<Dim3>,
+    owned: Owned<Dim3>,
+    parallelism: Parallelism,
+    snapshots: Option<Snapshots<'_>>,
+) -> Result<ImpactRecord, ImpactError> {
+    visit_in(spec, bed, owned, parallelism, snapshots)
+}
+
+/// Runs the impact under the scene's kind table.
+fn visit_in<S: Space>(
+    spec: &ImpactSpec,
+    bed: &Bed<S>,
+    owned: Owned<S>,
     parallelism: Parallelism,
     snapshots: Option<Snapshots<'_>>,
 ) -> Result<ImpactRecord, ImpactError> {
@@ -138,7 +190,7 @@ fn check_bed<S: Space>(spec: &ImpactSpec, bed: &Bed<S>) -> Result<(), ImpactErro
 struct Runner<'a, S: Space> {
     spec: &'a ImpactSpec,
     bed: &'a Bed<S>,
-    owned: Option<(dem_core::Particles<S>, dem_core::SavedHistory)>,
+    owned: Owned<S>,
     parallelism: Parallelism,
     snapshots: Option<Snapshots<'a>>,
 }
@@ -295,7 +347,7 @@ fn name_step_limit<S: Space, L: ContactLaw<S>>(
 fn impact<S: Space, L: ContactLaw<S>>(
     spec: &ImpactSpec,
     bed: &Bed<S>,
-    owned: Option<(dem_core::Particles<S>, dem_core::SavedHistory)>,
+    owned: Owned<S>,
     law: L,
     parallelism: Parallelism,
     snapshots: Option<Snapshots<'_>>,
