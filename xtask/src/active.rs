@@ -215,7 +215,19 @@ fn report(rows: &[Row], quick: bool, threads: usize) -> String {
             }
         );
     }
+    let [lo, hi] = intruder::accuracy::ACTIVE_SPAN;
+    let _ = writeln!(s, "\n{}", preset_span_note(lo, hi));
     s
+}
+
+/// Where the presets switch the region on, and what they promise elsewhere.
+fn preset_span_note(lo: f64, hi: f64) -> String {
+    format!(
+        "A preset switches the region on only at {lo} ≤ v0/v_b ≤ {hi}, the speeds measured above \
+         off the plateau; elsewhere every grain is integrated. On the plateau no ε gave a bound \
+         (the raw peak moved by up to 21 %, more at a smaller ε), so a preset promises nothing \
+         there for one run (`--accuracy` in `granimpact impact --help`)."
+    )
 }
 
 /// The fit protocol's plateau factor (`scaling_fit::protocol::Rules`).

@@ -1,6 +1,9 @@
 //! The settling protocol run from a starting state ([`Start`]): fall,
 //! damp, ramp, release and verify (see [`crate::Protocol`]), or the checks
 //! of a bed given from elsewhere.
+//!
+//! About 470 lines, kept in one file: the starts, the concrete-space
+//! dispatch and the phases are one sequence read from top to bottom.
 
 use std::ops::ControlFlow;
 

@@ -65,11 +65,13 @@ enum Command {
         /// times since launch, comma separated, into the output folder.
         #[arg(long, value_delimiter = ',')]
         snapshots: Vec<f64>,
-        /// Accuracy preset (sets the time step, measured in
-        /// figures/TRADEOFF.md, and the active region at ε = 1e-2, measured in
-        /// figures/ACTIVE.md): fast (t_c/20, F_max within 5 %), balanced
-        /// (t_c/100, 1 %), precise (t_c/400, 0.14 %); the default step is
-        /// t_c/50, with every grain integrated.
+        /// Accuracy preset: the time step, measured in figures/TRADEOFF.md at
+        /// v0/v_b = 0.1 and 1: fast (t_c/20, F_max within 5 %), balanced
+        /// (t_c/100, 1 %), precise (t_c/400, 0.14 %); at 0.1 ≤ v0/v_b ≤ 1
+        /// also the active region at ε = 1e-2 (figures/ACTIVE.md). On the
+        /// plateau (F_max < 3 M g) a preset promises nothing: one run's raw
+        /// peak moves by up to 39 % with the step alone; average over
+        /// positions. The default step is t_c/50, every grain integrated.
         #[arg(long)]
         accuracy: Option<intruder::accuracy::Accuracy>,
         /// Active region: freeze every grain until a moving neighbour's
@@ -312,12 +314,6 @@ fn impact(
     par: Parallelism,
 ) -> Result<(), String> {
     let mut spec = read_scene(scene.as_deref())?;
-    if let Some(a) = accuracy {
-        a.apply(&mut spec);
-    }
-    if active_region.is_some() {
-        spec.active_region = active_region;
-    }
     if let Some(r) = speed_ratio {
         if !(r.is_finite() && r > 0.0) {
             return Err(format!(
@@ -325,6 +321,13 @@ fn impact(
             ));
         }
         spec.intruder.speed = r * spec.vb();
+    }
+    // After the speed: a preset's active region depends on it.
+    if let Some(a) = accuracy {
+        a.apply(&mut spec);
+    }
+    if active_region.is_some() {
+        spec.active_region = active_region;
     }
     for w in intruder::envelope::check(&spec) {
         eprintln!("granimpact: warning: {w}");
@@ -345,6 +348,9 @@ fn impact(
     match experiment::run_scene_with(&spec, &cache, par, snaps, |_| {}) {
         Ok(rec) => {
             output::print_summary(&rec);
+            if let Some(a) = accuracy {
+                output::preset_on_the_plateau(&rec, a);
+            }
             let mut written = output::write_impact(&rec, out)?;
             written.extend(output::snapshots_written(&rec, &times, out));
             for p in &written {

@@ -17,6 +17,20 @@ pub fn summary(rec: &ImpactRecord) -> Option<Summary> {
     Summary::of(rec, CODE_VERSION)
 }
 
+/// Warns when a preset's run ended on the plateau (F_max below the fit
+/// protocol's plateau rule), where the preset promises nothing.
+pub fn preset_on_the_plateau(rec: &ImpactRecord, preset: intruder::accuracy::Accuracy) {
+    let factor = scaling_fit::protocol::Rules::default().plateau_factor;
+    if let Some(s) = summary(rec).filter(|s| s.f_max_raw < factor * s.weight) {
+        eprintln!(
+            "granimpact: warning: F_max = {:.2} M g < {factor} M g, the plateau: `--accuracy {preset}` \
+             promises nothing there (one run's raw peak moved by up to 39 % with the step alone, \
+             figures/TRADEOFF.md); average over lateral positions",
+            s.f_max_raw / s.weight
+        );
+    }
+}
+
 pub fn print_summary(rec: &ImpactRecord) {
     let secs = rec.wall_seconds;
     let Some(s) = summary(rec) else {

@@ -35,9 +35,19 @@
 //! off the plateau (v0/v_b = 0.1 and 1 on the 2D 10k, 3D 20k and 3D 100k
 //! beds) its F_max error is ≤ 1.8e-5 and t_max is unchanged, for 6.7–145×
 //! fewer particle-steps (1.6–3.6× less wall time: the neighbour rebuilds
-//! still cover every grain). On the plateau (v0/v_b = 1e-3 in 2D, 1e-2 in
-//! 3D) the raw peak moved by up to 21 % (2D), a spike as sensitive to any
-//! perturbation as it is to the step; the envelope check warns there.
+//! still cover every grain). It does so only for
+//! [`ACTIVE_SPAN`] (0.1 ≤ v0/v_b ≤ 1), the speeds it was measured at; elsewhere
+//! every grain is integrated.
+//!
+//! **What a preset promises on the plateau** (F_max < 3 M g, v0/v_b ≲ 0.01):
+//! nothing. There a single run's raw peak is a spike of contact chatter:
+//! changing only the step (t_c/10 … t_c/400) moved it by 0.2–39 % against
+//! t_c/800, not falling as the step shrinks (`figures/TRADEOFF.md`, 2D at
+//! 1e-3), and the active region by 2.1 % at ε = 1e-2 and 21 % at ε = 1e-4
+//! (`figures/ACTIVE.md`), a smaller ε moving it more, not less. No step makes one run converge, and
+//! the error of the mean over lateral positions under a preset has not been
+//! measured, so no bound is claimed; average over positions and report their
+//! scatter.
 //!
 //! ```
 //! use intruder::{ImpactSpec, accuracy::Accuracy};
@@ -45,12 +55,21 @@
 //! "precise".parse::<Accuracy>().unwrap().apply(&mut spec);
 //! assert_eq!(spec.dt_fraction, 1.0 / 400.0);
 //! assert_eq!(spec.active_region, Some(1e-2));
+//! // On the plateau the preset leaves every grain integrated.
+//! let mut slow = ImpactSpec::paper_fig3a(10_000, 1e-3);
+//! "fast".parse::<Accuracy>().unwrap().apply(&mut slow);
+//! assert_eq!(slow.active_region, None);
 //! assert!("exact".parse::<Accuracy>().is_err());
 //! ```
 
 use serde::{Deserialize, Serialize};
 
 use crate::scene::ImpactSpec;
+
+/// The impact speeds `[lo, hi]` in `v0/v_b` at which a preset's active
+/// region was measured (`figures/ACTIVE.md`), and so the only ones at which
+/// a preset switches it on.
+pub const ACTIVE_SPAN: [f64; 2] = [0.1, 1.0];
 
 /// An accuracy preset.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -95,15 +114,24 @@ impl Accuracy {
         }
     }
 
-    /// Its active region's wake tolerance ε (the same for all three).
-    pub fn active_region(self) -> Option<f64> {
-        Some(1e-2)
+    /// Its active region's wake tolerance ε at the impact speed
+    /// `v0/v_b = speed_ratio`: 1e-2 (the same for all three) inside
+    /// [`ACTIVE_SPAN`], where it was measured; `None` (every grain
+    /// integrated) outside it.
+    pub fn active_region(self, speed_ratio: f64) -> Option<f64> {
+        // A relative slack of 1e-9 keeps the measured end points inside
+        // after the round trip v0/v_b → v0 → v0/v_b.
+        let [lo, hi] = ACTIVE_SPAN;
+        (lo * (1.0 - 1e-9)..=hi * (1.0 + 1e-9))
+            .contains(&speed_ratio)
+            .then_some(1e-2)
     }
 
-    /// Sets the scene's step and active region.
+    /// Sets the scene's step, and its active region for the scene's impact
+    /// speed (so set the speed first).
     pub fn apply(self, spec: &mut ImpactSpec) {
         spec.dt_fraction = self.dt_fraction();
-        spec.active_region = self.active_region();
+        spec.active_region = self.active_region(spec.intruder.speed / spec.vb());
     }
 }
 
@@ -121,5 +149,30 @@ impl std::str::FromStr for Accuracy {
 impl std::fmt::Display for Accuracy {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_active_region_is_on_only_where_it_was_measured() {
+        for a in Accuracy::ALL {
+            for (ratio, on) in [
+                (1e-3, false),
+                (0.099, false),
+                (0.1, true),
+                (0.5, true),
+                (1.0, true),
+                (1.01, false),
+            ] {
+                let mut spec = ImpactSpec::paper_fig3a(100, ratio);
+                spec.active_region = Some(0.5);
+                a.apply(&mut spec);
+                assert_eq!(spec.active_region.is_some(), on, "{a} at {ratio}");
+                assert_eq!(spec.dt_fraction, a.dt_fraction());
+            }
+        }
     }
 }

@@ -78,7 +78,7 @@ pub struct Rules {
 impl Default for Rules {
     fn default() -> Self {
         Self {
-            plateau_factor: 3.0,
+            plateau_factor: crate::FitOptions::default().plateau_factor,
             upper_speed: 1.0,
             window: 3,
             bootstrap: 2000,

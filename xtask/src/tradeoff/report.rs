@@ -207,5 +207,12 @@ pub(super) fn report(all: &[Measured], quick: bool, version: &str) -> String {
             precise_cost / cost
         ));
     }
+    t.push_str(PLATEAU_PROMISE);
     t
 }
+
+/// What the presets promise on the plateau.
+pub const PLATEAU_PROMISE: &str = "\nOn the plateau the presets promise nothing: a single run's raw \
+     F_max there did not converge with the step (the plateau tables above), and the error of the \
+     mean over lateral positions under a preset has not been measured. `granimpact impact` warns \
+     when a preset's run ends on the plateau; average over positions and report their scatter.\n";

@@ -200,11 +200,12 @@ pub fn scene_from_text(text: &str, path: &Path) -> Result<ImpactSpec, Error> {
         }
     };
     if let Some(mut spec) = spec {
-        if let Some(a) = accuracy {
-            a.apply(&mut spec);
-        }
         if let Some(r) = speed_ratio {
             spec.intruder.speed = r * spec.vb();
+        }
+        // After the speed: a preset's active region depends on it.
+        if let Some(a) = accuracy {
+            a.apply(&mut spec);
         }
         let room = errors::MAX_ERRORS - lines.len();
         lines.extend(
@@ -391,6 +392,17 @@ mod tests {
             e.contains(".toml:1: `dt_fraction` and `accuracy` (line 2)"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn a_presets_active_region_follows_the_speed_given_beside_it() {
+        // The preset is applied after the speed, whatever their order in
+        // the file: on only inside the measured span 0.1 ≤ v0/v_b ≤ 1.
+        for (ratio, on) in [(1e-3, false), (0.1, true), (1.0, true), (3.0, false)] {
+            let text = format!("accuracy = \"balanced\"\n[intruder]\nspeed_ratio = {ratio}\n");
+            let s = read(&text).unwrap();
+            assert_eq!(s.active_region.is_some(), on, "{ratio}");
+        }
     }
 
     #[test]
