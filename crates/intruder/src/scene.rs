@@ -270,16 +270,8 @@ impl ImpactSpec {
                 .law
                 .same_type_as(law)
                 .map_err(|e| intruder_law_error(&e, law))?;
-            if self.bed.dimension == 2
-                && law.tangential == contact_laws::TangentialForm::Mindlin
-                && law.needs_spin()
-            {
-                return Err(invalid(
-                    "intruder.law.tangential",
-                    "\"mindlin\"",
-                    "\"linear\" in 2D (\"mindlin\" needs a sphere contact, dimension 3)",
-                ));
-            }
+            law.check_dimension(self.bed.dimension.into())
+                .map_err(|e| intruder_law_error(&e, law))?;
         }
         Ok(())
     }

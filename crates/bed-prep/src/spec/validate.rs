@@ -58,16 +58,9 @@ impl BedSpec {
         positive("density", self.density)?;
         positive("gravity", self.gravity)?;
         self.law.validate().map_err(|e| law_error(&e, &self.law))?;
-        if self.dimension == 2
-            && self.law.tangential == contact_laws::TangentialForm::Mindlin
-            && self.law.needs_spin()
-        {
-            return Err(invalid(
-                "law.tangential",
-                "\"mindlin\"",
-                "\"linear\" in 2D (\"mindlin\" needs a sphere contact, dimension 3)",
-            ));
-        }
+        self.law
+            .check_dimension(self.dimension.into())
+            .map_err(|e| law_error(&e, &self.law))?;
         self.validate_sizes()?;
         self.validate_protocol()
     }

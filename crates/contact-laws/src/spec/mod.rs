@@ -256,6 +256,29 @@ impl LawSpec {
         self.mu > 0.0 || self.rolling.is_some()
     }
 
+    /// Refuses a law that a space of `dimension` cannot run: Mindlin's
+    /// tangential stiffness is that of a sphere contact, so `"mindlin"` with
+    /// friction or rolling needs dimension 3.
+    ///
+    /// ```
+    /// use contact_laws::{LawSpec, TangentialForm};
+    /// let mut law = LawSpec::viscous(1e4, 1.5, 0.0);
+    /// law.mu = 0.5;
+    /// law.tangential = TangentialForm::Mindlin;
+    /// assert!(law.check_dimension(3).is_ok());
+    /// assert_eq!(law.check_dimension(2).unwrap_err().field, "tangential");
+    /// ```
+    pub fn check_dimension(&self, dimension: usize) -> Result<(), ParameterError> {
+        if dimension != 3 && self.tangential == TangentialForm::Mindlin && self.needs_spin() {
+            return Err(refused(
+                "tangential",
+                dimension as f64,
+                "\"linear\" in 2D (\"mindlin\" needs a sphere contact, dimension 3)",
+            ));
+        }
+        Ok(())
+    }
+
     /// The restitution dashpot's `β` (exact calibration for `alpha`).
     pub fn restitution_dashpot(&self) -> Result<RestitutionDashpot, ParameterError> {
         RestitutionDashpot::from_restitution(self.alpha, self.restitution.unwrap_or(1.0))

@@ -28,7 +28,7 @@ impl LawSpec {
         &self,
         visitor: V,
     ) -> Result<V::Output, ParameterError> {
-        self.check_dimension::<S>()?;
+        self.check_for::<S>()?;
         let plain = Plain { visitor };
         self.build(plain, None)
     }
@@ -64,24 +64,17 @@ impl LawSpec {
         intruder: &LawSpec,
         visitor: V,
     ) -> Result<V::Output, ParameterError> {
-        self.check_dimension::<S>()?;
+        self.check_for::<S>()?;
         intruder.validate()?;
-        intruder.check_dimension::<S>()?;
+        intruder.check_for::<S>()?;
         self.same_type_as(intruder)?;
         let frictional = self.needs_spin() || intruder.needs_spin();
         self.build(Table { visitor }, Some((intruder, frictional)))
     }
 
-    fn check_dimension<S: Space>(&self) -> Result<(), ParameterError> {
+    fn check_for<S: Space>(&self) -> Result<(), ParameterError> {
         self.validate()?;
-        if S::DIM != 3 && self.tangential == TangentialForm::Mindlin && self.needs_spin() {
-            return Err(refused(
-                "tangential",
-                S::DIM as f64,
-                "\"linear\" in 2D (\"mindlin\" needs a sphere contact, dimension 3)",
-            ));
-        }
-        Ok(())
+        self.check_dimension(S::DIM)
     }
 
     /// Dispatches on (normal, damping, tangential, rolling); `other` is the
