@@ -79,6 +79,7 @@ pub(crate) fn finish_with<S: Space>(
     }
 }
 
+// One non-generic function per space (see `intruder::run::visit_2d`).
 #[inline(never)]
 fn finish_2d(
     spec: &BedSpec,

@@ -313,7 +313,8 @@ fn impact(
     (accuracy, active_region): (Option<intruder::accuracy::Accuracy>, Option<f64>),
     par: Parallelism,
 ) -> Result<(), String> {
-    let mut spec = read_scene(scene.as_deref())?;
+    let (mut spec, file_preset) =
+        experiment::input::read_scene_and_preset(scene.as_deref()).map_err(|e| e.to_string())?;
     if let Some(r) = speed_ratio {
         if !(r.is_finite() && r > 0.0) {
             return Err(format!(
@@ -325,6 +326,8 @@ fn impact(
     // After the speed: a preset's active region depends on it.
     if let Some(a) = accuracy {
         a.apply(&mut spec);
+    } else if let Some(a) = file_preset {
+        a.follow_speed(&mut spec);
     }
     if active_region.is_some() {
         spec.active_region = active_region;
@@ -348,7 +351,7 @@ fn impact(
     match experiment::run_scene_with(&spec, &cache, par, snaps, |_| {}) {
         Ok(rec) => {
             output::print_summary(&rec);
-            if let Some(a) = accuracy {
+            if let Some(a) = accuracy.or(file_preset) {
                 output::preset_on_the_plateau(&rec, a);
             }
             let mut written = output::write_impact(&rec, out)?;

@@ -21,7 +21,7 @@ pub fn summary(rec: &ImpactRecord) -> Option<Summary> {
 /// protocol's plateau rule), where the preset promises nothing.
 pub fn preset_on_the_plateau(rec: &ImpactRecord, preset: intruder::accuracy::Accuracy) {
     let factor = scaling_fit::protocol::Rules::default().plateau_factor;
-    if let Some(s) = summary(rec).filter(|s| s.f_max_raw < factor * s.weight) {
+    if let Some(s) = summary(rec).filter(Summary::on_plateau) {
         eprintln!(
             "granimpact: warning: F_max = {:.2} M g < {factor} M g, the plateau: `--accuracy {preset}` \
              promises nothing there (one run's raw peak moved by up to 39 % with the step alone, \

@@ -82,6 +82,13 @@ pub struct RunSummary {
 }
 
 impl RunSummary {
+    /// Whether the run's raw F_max is on the plateau, under the fit
+    /// protocol's rule (`F_max < plateau_factor · M g`,
+    /// [`scaling_fit::protocol::Rules`]).
+    pub fn on_plateau(&self) -> bool {
+        self.f_max_raw < scaling_fit::protocol::Rules::default().plateau_factor * self.weight
+    }
+
     /// The summary of `rec` (`None` if the intruder never touched).
     pub fn of(rec: &ImpactRecord, code_version: &str) -> Option<Self> {
         let p = rec.peak?;

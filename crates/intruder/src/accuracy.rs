@@ -131,6 +131,13 @@ impl Accuracy {
     /// speed (so set the speed first).
     pub fn apply(self, spec: &mut ImpactSpec) {
         spec.dt_fraction = self.dt_fraction();
+        self.follow_speed(spec);
+    }
+
+    /// Decides the active region again for the scene's impact speed, after
+    /// the speed of a scene made under this preset has changed (the step,
+    /// a fraction of the contact time at `v0`, follows by itself).
+    pub fn follow_speed(self, spec: &mut ImpactSpec) {
         spec.active_region = self.active_region(spec.intruder.speed / spec.vb());
     }
 }

@@ -113,6 +113,8 @@ fn visit<S: Space>(
     ))
 }
 
+// One non-generic function per space: being non-generic is what keeps the
+// instances in this crate, so the two stay two plain functions.
 #[inline(never)]
 fn visit_2d(
     spec: &ImpactSpec,

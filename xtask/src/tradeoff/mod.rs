@@ -197,11 +197,6 @@ struct Measured {
     plateau: bool,
 }
 
-/// The fit protocol's plateau factor (`scaling_fit::protocol::Rules`).
-fn on_plateau(s: &RunSummary) -> bool {
-    s.f_max_raw < scaling_fit::protocol::Rules::default().plateau_factor * s.weight
-}
-
 // One function on purpose: one knob after the other against the same
 // default run, in the order of the report's table.
 fn measure(fam: &Family, v: f64, quick: bool, runner: &mut Runner<'_>) -> Result<Measured, String> {
@@ -319,7 +314,7 @@ fn measure(fam: &Family, v: f64, quick: bool, runner: &mut Runner<'_>) -> Result
         speed: v,
         points,
         dt_errors,
-        plateau: on_plateau(&default),
+        plateau: default.on_plateau(),
     })
 }
 

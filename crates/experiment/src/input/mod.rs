@@ -160,19 +160,26 @@ pub fn scene_over(
 /// the default, the `accuracy` preset applied, every field checked, and a
 /// bed file named relative to the scene file.
 pub fn read_scene(path: Option<&Path>) -> Result<ImpactSpec, Error> {
+    read_scene_and_preset(path).map(|(spec, _)| spec)
+}
+
+/// [`read_scene`], with the file's `accuracy` preset, so that a caller who
+/// changes the impact speed can let the preset follow it
+/// ([`Accuracy::follow_speed`]).
+pub fn read_scene_and_preset(path: Option<&Path>) -> Result<(ImpactSpec, Option<Accuracy>), Error> {
     let Some(path) = path else {
-        return Ok(default_scene());
+        return Ok((default_scene(), None));
     };
     let text = std::fs::read_to_string(path)
         .map_err(|e| Error::Input(format!("{}: {e}", path.display())))?;
-    let mut spec = scene_from_text(&text, path)?;
+    let (mut spec, preset) = scene_and_preset_from_text(&text, path)?;
     if let Some(file) = &spec.bed.file
         && Path::new(file).is_relative()
     {
         let dir = path.parent().unwrap_or(Path::new("."));
         spec.bed.file = Some(dir.join(file).display().to_string());
     }
-    Ok(spec)
+    Ok((spec, preset))
 }
 
 /// The scene of a scene file's `text` (`path` names it in errors): laid
@@ -181,6 +188,14 @@ pub fn read_scene(path: Option<&Path>) -> Result<ImpactSpec, Error> {
 /// Every error is reported at once, one line each (up to
 /// [`errors::MAX_ERRORS`]; see [`errors`]).
 pub fn scene_from_text(text: &str, path: &Path) -> Result<ImpactSpec, Error> {
+    scene_and_preset_from_text(text, path).map(|(spec, _)| spec)
+}
+
+/// [`scene_from_text`], with the file's `accuracy` preset.
+pub fn scene_and_preset_from_text(
+    text: &str,
+    path: &Path,
+) -> Result<(ImpactSpec, Option<Accuracy>), Error> {
     let mut table: toml::Table = toml_file::parse(text, path).map_err(Error::Input)?;
     let accuracy = take_accuracy(&mut table, text, path)?;
     let speed_ratio = take_speed_ratio(&mut table, text, path)?;
@@ -214,7 +229,7 @@ pub fn scene_from_text(text: &str, path: &Path) -> Result<ImpactSpec, Error> {
                 .take(room),
         );
         if lines.is_empty() {
-            return Ok(spec);
+            return Ok((spec, accuracy));
         }
     }
     Err(Error::Input(lines.join("\n")))

@@ -118,6 +118,9 @@ pub(super) fn within_of(s: &SeriesFile) -> Result<Vec<Vec<(String, serde_json::V
 /// The study's shared parts at one scale, for [`expand`].
 pub(super) struct Plan<'a> {
     pub base: ImpactSpec,
+    /// The scene file's accuracy preset, whose active region follows each
+    /// run's speed.
+    pub preset: Option<intruder::accuracy::Accuracy>,
     pub speeds: (Vec<f64>, bool),
     pub positions: &'a [Position],
     pub axes: Vec<(String, Vec<serde_json::Value>)>,
@@ -197,6 +200,12 @@ pub(super) fn expand(
                     let mut sc = inner.clone();
                     set_position(&mut sc, p);
                     sc.intruder.speed = if absolute { v } else { v * sc.vb() };
+                    // Unless the series set the active region itself.
+                    if let Some(a) = plan.preset
+                        && sc.active_region == plan.base.active_region
+                    {
+                        a.follow_speed(&mut sc);
+                    }
                     sc.validate().map_err(|e| {
                         let unit = if absolute { "v0" } else { "v0/v_b" };
                         invalid("series", format!("{label:?} at {unit} = {v}: {e}"))

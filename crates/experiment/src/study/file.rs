@@ -182,14 +182,14 @@ impl StudyFile {
             Scale::Quick => self.quick.clone().unwrap_or_default(),
             Scale::Full => Quick::default(),
         };
-        let start = match &self.scene {
+        let (start, preset) = match &self.scene {
             Some(name) => {
                 let at = path.parent().unwrap_or(Path::new(".")).join(name);
-                crate::input::read_scene(Some(&at)).map_err(|e| {
+                crate::input::read_scene_and_preset(Some(&at)).map_err(|e| {
                     Error::Input(format!("{}: `scene` = {name:?}: {e}", path.display()))
                 })?
             }
-            None => default_scene(),
+            None => (default_scene(), None),
         };
         let mut over = self.base.clone().unwrap_or_default();
         if let Some(q) = &quick.base {
@@ -205,6 +205,7 @@ impl StudyFile {
         )?;
         let plan = Plan {
             base,
+            preset,
             speeds,
             positions: quick.positions.as_deref().unwrap_or(&self.positions),
             axes: axes(self)?,

@@ -32,6 +32,34 @@ fn a_study_expands_series_by_speed_by_position() {
 }
 
 #[test]
+fn a_scene_files_preset_decides_the_active_region_at_each_runs_speed() {
+    // The scene file's speed (0.5 v_b) would switch the region on; each run
+    // decides again at its own speed: off on the plateau, on at 0.5.
+    let dir = std::env::temp_dir().join(format!("preset-study-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("scene.toml"),
+        "accuracy = \"fast\"\n[intruder]\nspeed_ratio = 0.5\n",
+    )
+    .unwrap();
+    let text = "scene = \"scene.toml\"\n[speed_ratio]\nlist = [0.001, 0.5]\n\n[[series]]\nlabel = \"preset\"\n\n[[series]]\nlabel = \"own region\"\nscene.active_region = 0.001\n";
+    let s = Study::from_text(text, &dir.join("s.toml"), Scale::Full).unwrap();
+    let regions = |k: usize| -> Vec<Option<f64>> {
+        s.series[k].scenes.iter().map(|x| x.active_region).collect()
+    };
+    assert_eq!(regions(0), vec![None, Some(1e-2)]);
+    // A series that sets the region itself keeps it at every speed.
+    assert_eq!(regions(1), vec![Some(1e-3), Some(1e-3)]);
+    assert!(
+        s.series[0]
+            .scenes
+            .iter()
+            .all(|x| x.dt_fraction == 1.0 / 20.0)
+    );
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
 fn explicit_series_and_a_quick_variant() {
     let text = r#"
 [speed_ratio]
