@@ -194,34 +194,8 @@ fn run_lammps(quick: bool, dir: &Path) -> Result<(LammpsRun, crate::Measurement,
     let dt = ours.dt;
     let steps = ours.steps;
 
-    let mut particles = bed.particles.clone();
-    let x0 = launch_position(&spec, &bed);
-    let v0 = spec.intruder.speed;
+    let atom_id = write_impact_data(&spec, &bed, dir)?;
     let mass = spec.intruder_mass();
-    let id = particles
-        .push(
-            x0,
-            <Dim3 as Space>::from_fn(|k| if k == 2 { -v0 } else { 0.0 }),
-            0.5 * spec.intruder.diameter,
-            mass,
-        )
-        .map_err(|e| e.to_string())?;
-    let top = particles
-        .positions()
-        .iter()
-        .map(|x| x.z)
-        .fold(0.0, f64::max)
-        + spec.intruder.diameter;
-    let h = spec.bed.horizontal();
-    let mut data = DataFile::from_particles(&particles, [[0.0, h[0]], [0.0, h[1]], [-1.0, top]]);
-    let atom_id = u64::from(id) + 1;
-    for a in &mut data.atoms {
-        if a.id == atom_id {
-            a.kind = 2;
-        }
-    }
-    // Two atom types in the header.
-    std::fs::write(dir.join("bed.data"), data.to_text()).map_err(|e| e.to_string())?;
     // The scene's skin (in units of the smallest grain diameter, 1 here).
     let skin = spec.skin;
     let mu = law.mu;
@@ -250,29 +224,10 @@ run {steps}
         g = spec.bed.gravity,
     );
     std::fs::write(dir.join("in.impact"), &input).map_err(|e| e.to_string())?;
-    let out = Command::new("lmp")
-        .args(["-in", "in.impact", "-log", "log.lammps", "-screen", "none"])
-        .env("OMP_NUM_THREADS", "1")
-        .current_dir(dir)
-        .output()
-        .map_err(|e| format!("running lmp: {e}"))?;
-    let log = std::fs::read_to_string(dir.join("log.lammps")).unwrap_or_default();
-    if !out.status.success() {
-        let tail: Vec<&str> = log.lines().rev().take(15).collect();
-        return Err(format!(
-            "lmp failed (input and log in {}): {}",
-            dir.display(),
-            tail.into_iter().rev().collect::<Vec<_>>().join("\n")
-        ));
-    }
+    let log = run_lmp(dir)?;
     let (loop_seconds, lsteps, atoms) =
         parse_log(&log).ok_or("no \"Loop time\" line in the LAMMPS log")?;
-    let forces: Vec<f64> = std::fs::read_to_string(dir.join("force.txt"))
-        .map_err(|e| e.to_string())?
-        .lines()
-        .filter(|l| !l.starts_with('#'))
-        .filter_map(|l| l.trim().parse().ok())
-        .collect();
+    let forces = read_forces(dir)?;
     let weight = mass * spec.bed.gravity;
     let (f_max, t_max) = peak(&forces, weight, dt);
     let forces: Vec<f64> = forces.iter().map(|f| f + weight).collect();
@@ -305,13 +260,86 @@ run {steps}
     ))
 }
 
-/// The LAMMPS comparison as a Markdown section.
-pub fn compare(quick: bool, repeats: usize) -> Result<String, String> {
-    let found = Command::new("lmp")
+/// Writes `dir/bed.data`: the bed's grains and the intruder of `spec` (atom
+/// type 2) at its launch position and speed, in the box LAMMPS runs it in
+/// (the bed's periodic sides; z from −1 to a diameter above the top).
+/// Returns the intruder's atom id.
+pub(crate) fn write_impact_data(
+    spec: &intruder::ImpactSpec,
+    bed: &bed_prep::Bed<Dim3>,
+    dir: &Path,
+) -> Result<u64, String> {
+    let mut particles = bed.particles.clone();
+    let x0 = launch_position(spec, bed);
+    let v0 = spec.intruder.speed;
+    let id = particles
+        .push(
+            x0,
+            <Dim3 as Space>::from_fn(|k| if k == 2 { -v0 } else { 0.0 }),
+            0.5 * spec.intruder.diameter,
+            spec.intruder_mass(),
+        )
+        .map_err(|e| e.to_string())?;
+    let top = particles
+        .positions()
+        .iter()
+        .map(|x| x.z)
+        .fold(0.0, f64::max)
+        + spec.intruder.diameter;
+    let h = spec.bed.horizontal();
+    let mut data = DataFile::from_particles(&particles, [[0.0, h[0]], [0.0, h[1]], [-1.0, top]]);
+    let atom_id = u64::from(id) + 1;
+    for a in &mut data.atoms {
+        if a.id == atom_id {
+            a.kind = 2;
+        }
+    }
+    std::fs::write(dir.join("bed.data"), data.to_text()).map_err(|e| e.to_string())?;
+    Ok(atom_id)
+}
+
+/// Runs `lmp -in in.impact` in `dir` on one core; returns its log.
+pub(crate) fn run_lmp(dir: &Path) -> Result<String, String> {
+    let out = Command::new("lmp")
+        .args(["-in", "in.impact", "-log", "log.lammps", "-screen", "none"])
+        .env("OMP_NUM_THREADS", "1")
+        .current_dir(dir)
+        .output()
+        .map_err(|e| format!("running lmp: {e}"))?;
+    let log = std::fs::read_to_string(dir.join("log.lammps")).unwrap_or_default();
+    if !out.status.success() {
+        let tail: Vec<&str> = log.lines().rev().take(15).collect();
+        return Err(format!(
+            "lmp failed (input and log in {}): {}",
+            dir.display(),
+            tail.into_iter().rev().collect::<Vec<_>>().join("\n")
+        ));
+    }
+    Ok(log)
+}
+
+/// The per-step `f_z` of the intruder that `fix print` wrote to
+/// `dir/force.txt`.
+pub(crate) fn read_forces(dir: &Path) -> Result<Vec<f64>, String> {
+    Ok(std::fs::read_to_string(dir.join("force.txt"))
+        .map_err(|e| e.to_string())?
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .filter_map(|l| l.trim().parse().ok())
+        .collect())
+}
+
+/// Whether LAMMPS's `lmp` runs.
+pub(crate) fn lmp_found() -> bool {
+    Command::new("lmp")
         .arg("-h")
         .output()
-        .is_ok_and(|o| o.status.success());
-    if !found {
+        .is_ok_and(|o| o.status.success())
+}
+
+/// The LAMMPS comparison as a Markdown section.
+pub fn compare(quick: bool, repeats: usize) -> Result<String, String> {
+    if !lmp_found() {
         return Err(
             "`--vs-lammps` needs LAMMPS's `lmp` on the PATH (Debian: apt-get install lammps)"
                 .into(),

@@ -17,8 +17,8 @@ use std::process::Command;
 
 use contact_laws::lammps::lammps_pair;
 use contact_laws::{
-    ContactLaw, DampingForm, Dim2, Dim3, Kind, LawSpec, LawVisitor, PairState, RollingResistance,
-    Space, effective_mass, pair_forces,
+    ContactLaw, Convention, DampingForm, Dim2, Dim3, Kind, LawSpec, LawVisitor, PairState,
+    RollingResistance, Space, effective_mass, pair_forces,
 };
 
 /// One contact: atom 1 (our `i`) and atom 2 (`j`).
@@ -271,40 +271,98 @@ pub fn check() -> Result<String, String> {
         "| law | LAMMPS commands | force: relative difference | torque: relative difference |\n|---|---|---:|---:|\n",
     );
     let mut worst: f64 = 0.0;
-    let mut add = |name: &str, spec: &LawSpec, f: ([f64; 3], [f64; 3]), g: ([f64; 3], [f64; 3])| {
+    // `expected`: a row whose difference is known and stated (not counted).
+    let mut add = |name: &str,
+                   spec: &LawSpec,
+                   f: ([f64; 3], [f64; 3]),
+                   g: ([f64; 3], [f64; 3]),
+                   expected: Option<&str>| {
         let l = lammps_pair(spec, if name.starts_with("2D") { 2 } else { 3 }).unwrap();
-        // `pair granular` puts the friction's lever arm at r − δ/2, as we
+        // `pair granular` puts the torque's lever arm at r − δ/2, as we
         // do; the `gran/*` styles at r, a relative difference of δ/2r.
         let torque = l.pair_style == "pair_style granular";
         let df = rel(f.0, g.0);
         let dt = rel(f.1, g.1);
-        worst = worst.max(df);
-        if torque {
-            worst = worst.max(dt);
+        if expected.is_none() {
+            worst = worst.max(df);
+            if torque {
+                worst = worst.max(dt);
+            }
         }
+        let note = |x: f64, counted: bool| match expected {
+            Some(why) => format!("{x:.1e} ({why})"),
+            None if counted => format!("{x:.1e}"),
+            None => format!("{x:.1e} (`gran/*`: lever arm r, not r − δ/2)"),
+        };
         let _ = writeln!(
             report,
-            "| {name} | `{}` / `{}` | {df:.1e} | {} |",
+            "| {name} | `{}` / `{}` | {} | {} |",
             l.pair_style,
             l.pair_coeff,
-            if torque {
-                format!("{dt:.1e}")
-            } else {
-                format!("{dt:.1e} (`gran/*`: lever arm r, not r − δ/2)")
-            }
+            note(df, true),
+            note(dt, torque)
         );
     };
     for (k, (name, spec)) in rows3.iter().enumerate() {
         let p = pair3();
         let (f, t) = ours::<Dim3>(spec, &p)?;
         let theirs = lammps::<Dim3>(spec, &p, &dir, &format!("r3_{k}"))?;
-        add(name, spec, (comps::<Dim3>(&f), spin::<Dim3>(&t)), theirs);
+        add(
+            name,
+            spec,
+            (comps::<Dim3>(&f), spin::<Dim3>(&t)),
+            theirs,
+            None,
+        );
+    }
+    // A spinning pair (spins whose contact-point velocities do not cancel):
+    // LAMMPS takes the spin at the full radius, ours at the contact point
+    // unless the law follows LAMMPS's convention.
+    let mut spinning = pair3();
+    spinning.w = [
+        contact_laws::Vec3::new(0.4, -1.0, 0.7),
+        contact_laws::Vec3::new(-0.2, 0.3, 0.5),
+    ];
+    let lammps_convention = LawSpec {
+        convention: Some(Convention::Lammps),
+        ..hm
+    };
+    for (k, (name, spec, expected)) in [
+        (
+            "3D Hertz, restitution, mindlin, spinning, convention = lammps",
+            lammps_convention,
+            None,
+        ),
+        (
+            "3D Hertz, restitution, mindlin, spinning, convention = ours",
+            hm,
+            Some("ours: spin lever r − δ/2, LAMMPS's r"),
+        ),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let (f, t) = ours::<Dim3>(&spec, &spinning)?;
+        let theirs = lammps::<Dim3>(&spec, &spinning, &dir, &format!("spin_{k}"))?;
+        add(
+            name,
+            &spec,
+            (comps::<Dim3>(&f), spin::<Dim3>(&t)),
+            theirs,
+            expected,
+        );
     }
     for (k, (name, spec)) in rows2.iter().enumerate() {
         let p = pair2();
         let (f, t) = ours::<Dim2>(spec, &p)?;
         let theirs = lammps::<Dim2>(spec, &p, &dir, &format!("r2_{k}"))?;
-        add(name, spec, (comps::<Dim2>(&f), spin::<Dim2>(&t)), theirs);
+        add(
+            name,
+            spec,
+            (comps::<Dim2>(&f), spin::<Dim2>(&t)),
+            theirs,
+            None,
+        );
     }
     // Rolling: equal spheres rolling on each other without slip.
     let rolling = LawSpec {
@@ -328,6 +386,7 @@ pub fn check() -> Result<String, String> {
         &rolling,
         (comps::<Dim3>(&f), spin::<Dim3>(&t)),
         theirs,
+        None,
     );
     let _ = std::fs::remove_dir_all(&dir);
     let version = Command::new("lmp")

@@ -7,7 +7,8 @@
 //! - `active`: the active region's saving and error ([`active`]);
 //! - `beds`: every figure bed with its cost and metrics ([`beds`]);
 //! - `bench`: the standard benchmark scenes ([`mod@bench`]);
-//! - `lammps-laws`: the LAMMPS law table checked in LAMMPS ([`lammps_laws`]).
+//! - `lammps-laws`: the LAMMPS law table checked in LAMMPS ([`lammps_laws`]);
+//! - `lammps-impact`: one bed impacted in both codes ([`lammps_impact`]).
 
 mod active;
 mod beds;
@@ -15,6 +16,7 @@ mod bench;
 mod figure_beds;
 mod figures;
 mod lammps;
+mod lammps_impact;
 mod lammps_laws;
 mod laws;
 mod scenes;
@@ -110,6 +112,28 @@ enum Task {
     Bench(bench::BenchArgs),
     /// Each row of `contact_laws::lammps` run in LAMMPS itself (needs `lmp`).
     LammpsLaws,
+    /// Fig. 4c/d's Hertz–Mindlin impacts in LAMMPS and in ours, run by run:
+    /// ΔF_max and Δt_max under both conventions (needs `lmp`; skipped
+    /// without it).
+    LammpsImpact {
+        /// The 1,500-sphere bed (D = 4 d) instead of 20,000 (D = 10 d).
+        #[arg(long)]
+        quick: bool,
+        /// Speeds v0/v_b.
+        #[arg(long, value_delimiter = ',', default_values_t = [0.1, 0.3, 1.0])]
+        speeds: Vec<f64>,
+        /// Threads of our runs (≥ 1).
+        #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u64).range(1..))]
+        threads: u64,
+        /// Replace the law's μ in both codes (a diagnostic: 0 takes friction
+        /// out of the comparison).
+        #[arg(long)]
+        mu: Option<f64>,
+        /// Replace the scene's dt as a fraction of the contact time (a
+        /// diagnostic; both codes run our dt).
+        #[arg(long)]
+        dt_fraction: Option<f64>,
+    },
     /// One benchmark scene in this process (used by `bench`).
     #[command(hide = true)]
     BenchOne {
@@ -201,6 +225,24 @@ fn main() -> ExitCode {
             bench::bench(&args, line.trim_start_matches("bench").trim().to_string())
         }
         Task::LammpsLaws => lammps_laws::check().map(|r| println!("{r}")),
+        Task::LammpsImpact {
+            quick,
+            speeds,
+            threads,
+            mu,
+            dt_fraction,
+        } => root().and_then(|r| {
+            lammps_impact::run(
+                r,
+                &lammps_impact::Options {
+                    quick,
+                    speeds,
+                    threads: threads as usize,
+                    mu,
+                    dt_fraction,
+                },
+            )
+        }),
         Task::BenchOne { args } => bench::bench_one(&args),
         Task::BedsOne { name, quick } => beds::make_one(&name, quick).and_then(|r| {
             println!("{}", serde_json::to_string(&r).map_err(|e| e.to_string())?);

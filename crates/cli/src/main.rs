@@ -139,7 +139,8 @@ fn annotate_law_choices(toml: &str) -> String {
         (
             "tangential = ",
             "# tangential (used when mu > 0 or with rolling): \"linear\" (stiffness_ratio, gamma_t) | \
-             \"mindlin\" (poisson, tangential_damping; 3D, alpha = 1.5)",
+             \"mindlin\" (poisson, tangential_damping, convention = \"ours\" | \"lammps\"; 3D, \
+             alpha = 1.5)",
         ),
         (
             "gamma_t = ",

@@ -87,6 +87,11 @@ where
         ContactForce::new(f_n, tangential)
     }
 
+    #[inline(always)]
+    fn spin_lever(&self, radius: f64, overlap: f64, _: [crate::Kind; 2]) -> f64 {
+        self.tangential.spin_lever(radius, overlap)
+    }
+
     fn elastic_energy(&self, overlap: f64, pair_diameter: f64, history: &T::History) -> f64 {
         let normal = self.normal.energy::<S>(overlap, pair_diameter);
         if T::ACTIVE {

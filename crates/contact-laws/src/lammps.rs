@@ -15,7 +15,7 @@
 //! | 2D Hookean, `restitution` | `pair_coeff * * hooke K e_L damping tsuji tangential …` | as above |
 //! | `linear` with Hertz (`pair granular`) | `tangential mindlin 2κE* x_γt μ` | `k_t a = κ f_el/δ`; `x_γt = γ_t/γ_n` |
 //! | `linear` with Hookean (`pair granular`) | `tangential linear_history κK x_γt μ` | `x_γt = γ_t/γ_n` |
-//! | `mindlin` | `tangential mindlin 8G* x_γt μ` | `G*` of [`crate::Mindlin`], `x_γt` = our `tangential_damping` |
+//! | `mindlin` | `tangential mindlin 8G* x_γt μ` | `G*` of [`crate::Mindlin`], `x_γt` = our `tangential_damping`; on sliding exact with `convention = "lammps"` |
 //! | `μ = 0`, no rolling (`pair granular`) | `tangential linear_nohistory 0 0` | — |
 //! | `rolling = { stiffness, damping, mu }` | `rolling sds k_r γ_r μ_r` | number for number |
 //!
@@ -37,10 +37,14 @@
 //!
 //! **Where the forms differ, and the check avoids it.** LAMMPS caps friction
 //! at `μ |f_n|`, we at `μ max(f_n, 0)` (they differ only while a damped
-//! contact is attractive); on sliding LAMMPS rescales the spring so that
-//! `k_t ξ + η_t v_t` meets the cap, we so that `k_t ξ` does; the `gran/*`
-//! styles put the friction's lever arm (for the torque and the spin part of
-//! `v_t`) at the full radius `r`, we and `pair granular` at `r − δ/2` (their
+//! contact is attractive); on sliding LAMMPS sets the spring so that
+//! `k_t ξ + η_t v_t` is the capped force, we scale force and spring by one
+//! factor; LAMMPS brings a body's spin into `v_t` at its full radius `r`, we
+//! at the contact point `r − δ/2` ([`crate::Convention`]). A `mindlin` law
+//! with `convention = "lammps"` takes all three of LAMMPS's choices, so its
+//! sliding and spinning contacts match too (`cargo xtask lammps-laws` checks
+//! a spinning pair under both conventions). The torque's lever arm is
+//! `r − δ/2` in `pair granular` and ours, `r` in the `gran/*` styles (their
 //! torques differ by `δ/2r`, 1 % in the check).
 
 use crate::damping::RestitutionDashpot;

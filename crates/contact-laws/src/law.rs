@@ -124,6 +124,17 @@ pub trait ContactLaw<S: Space>: Send + Sync {
     /// The force on body `i` for one contact, updating `history`.
     fn force(&self, contact: &ContactInput<S>, history: &mut Self::History) -> ContactForce<S>;
 
+    /// The branch length at which a body of radius `radius` brings its spin
+    /// into the contact's relative velocity, `v_i + ω_i × (−a_i n) − …`:
+    /// by default the contact point, `a = r − δ/2` (overlap `δ`), where the
+    /// torques act too. A law may say otherwise (LAMMPS takes `a = r`,
+    /// [`crate::Convention::Lammps`]); `kinds` are the pair's.
+    #[inline(always)]
+    fn spin_lever(&self, radius: f64, overlap: f64, kinds: [Kind; 2]) -> f64 {
+        let _ = kinds;
+        radius - 0.5 * overlap
+    }
+
     /// Elastic energy stored in a contact (normal, tangential and rolling
     /// springs), used for energy diagnostics.
     fn elastic_energy(&self, overlap: f64, pair_diameter: f64, history: &Self::History) -> f64;

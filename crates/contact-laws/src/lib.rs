@@ -77,7 +77,8 @@ pub use space::{Angular, Dim2, Dim3, Linear, Space, Vec2, Vec3, Vector};
 pub use spec::{DampingForm, LawSpec, LawVisitor, NormalKind, TangentialForm};
 pub use table::PairTable;
 pub use tangential::{
-    CundallStrack, Frictionless, Mindlin, TangentialInput, TangentialLaw, TangentialSpring,
+    Convention, CundallStrack, Frictionless, Mindlin, TangentialInput, TangentialLaw,
+    TangentialSpring,
 };
 
 /// Frictionless Hookean grains with viscous normal damping (the paper's 2D law).

@@ -4,7 +4,9 @@
 //! The contact point sits in the middle of the overlap, at a branch length
 //! `a_i = r_i − δ/2` from the centre of `i` (and `a_j = r_j − δ/2`), so that
 //! `a_i + a_j = |x_i − x_j|` and the pair's torques conserve angular momentum
-//! exactly: `τ_i + τ_j + (x_i − x_j) × F = 0`.
+//! exactly: `τ_i + τ_j + (x_i − x_j) × F = 0`. The spin enters the relative
+//! velocity at the law's [`ContactLaw::spin_lever`], the same `a_i` unless
+//! the law follows LAMMPS's convention.
 
 use crate::kind::Kind;
 use crate::law::{ContactInput, ContactLaw};
@@ -98,8 +100,10 @@ pub fn pair_forces<S: Space, L: ContactLaw<S>>(
     if L::TANGENTIAL {
         let [wi, wj] = state.angular_velocities;
         // v_i + ω_i × (−a_i n) − (v_j + ω_j × (a_j n))
-        relative_velocity -= S::spin_velocity(&wi, &normal) * ai;
-        relative_velocity -= S::spin_velocity(&wj, &normal) * aj;
+        let si = law.spin_lever(ri, overlap, state.kinds);
+        let sj = law.spin_lever(rj, overlap, state.kinds);
+        relative_velocity -= S::spin_velocity(&wi, &normal) * si;
+        relative_velocity -= S::spin_velocity(&wj, &normal) * sj;
         if L::TORQUE {
             relative_spin = wi - wj;
         }
@@ -195,7 +199,8 @@ pub fn wall_forces<S: Space, L: ContactLaw<S>>(
     let mut relative_velocity = velocity;
     let mut relative_spin = S::zero_angular();
     if L::TANGENTIAL {
-        relative_velocity -= S::spin_velocity(&angular_velocity, &normal) * a;
+        let lever = law.spin_lever(radius, overlap, kinds);
+        relative_velocity -= S::spin_velocity(&angular_velocity, &normal) * lever;
         if L::TORQUE {
             relative_spin = angular_velocity;
         }

@@ -108,6 +108,11 @@ impl<S: Space, L: ContactLaw<S>> ContactLaw<S> for WithRolling<L> {
     const KINDS: usize = L::KINDS;
 
     #[inline(always)]
+    fn spin_lever(&self, radius: f64, overlap: f64, kinds: [crate::Kind; 2]) -> f64 {
+        self.law.spin_lever(radius, overlap, kinds)
+    }
+
+    #[inline(always)]
     fn force(&self, c: &ContactInput<S>, h: &mut Self::History) -> ContactForce<S> {
         let mut f = self.law.force(c, &mut h.inner);
         let r = 0.25 * c.pair_diameter;

@@ -77,6 +77,12 @@ impl<S: Space, L: ContactLaw<S> + Copy, const N: usize> ContactLaw<S> for PairTa
         self.law(a, b).force(contact, history)
     }
 
+    #[inline(always)]
+    fn spin_lever(&self, radius: f64, overlap: f64, kinds: [Kind; 2]) -> f64 {
+        self.law(kinds[0], kinds[1])
+            .spin_lever(radius, overlap, kinds)
+    }
+
     /// Without the kinds the law is unknown: the grain law's energy. The
     /// engine calls [`ContactLaw::elastic_energy_between`] instead.
     fn elastic_energy(&self, overlap: f64, pair_diameter: f64, history: &Self::History) -> f64 {

@@ -41,6 +41,7 @@ pub(crate) fn law_field_path(field: &str) -> &'static str {
         "gamma_t" => "law.gamma_t",
         "poisson" => "law.poisson",
         "tangential_damping" => "law.tangential_damping",
+        "convention" => "law.convention",
         "rolling.stiffness" => "law.rolling.stiffness",
         "rolling.damping" => "law.rolling.damping",
         "rolling.mu" => "law.rolling.mu",

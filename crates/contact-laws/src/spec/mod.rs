@@ -12,7 +12,7 @@
 //! | `alpha` | 1, 1.5, other | [`Hookean`], [`Hertzian`], [`PowerLaw`] |
 //! | `damping` | `"viscous"` (default), `"hertz-viscous"` (α = 1.5 only), `"restitution"` | [`Viscous`] (`gamma_n`), [`HertzViscous`] (`gamma_n`), [`RestitutionDashpot`] (`restitution`) |
 //! | `mu` | 0, > 0 | [`Frictionless`] (no history, no spin), a spring law |
-//! | `tangential` | `"linear"` (default), `"mindlin"` (3D, α = 1.5 only) | [`CundallStrack`] (`stiffness_ratio`, `gamma_t`), [`Mindlin`] (`poisson`, `tangential_damping`) |
+//! | `tangential` | `"linear"` (default), `"mindlin"` (3D, α = 1.5 only) | [`CundallStrack`] (`stiffness_ratio`, `gamma_t`), [`Mindlin`] (`poisson`, `tangential_damping`, `convention`: `"ours"` (default) or `"lammps"`, a [`Convention`]) |
 //! | `rolling` | absent (default), `{ stiffness, damping, mu }` | [`WithRolling`] around the law (spin on even at `mu = 0`) |
 //!
 //! A field that belongs to another choice (say `gamma_t` with `tangential =
@@ -44,7 +44,7 @@ use crate::normal::{Hertzian, Hookean, NormalLaw, PowerLaw};
 use crate::rolling::{RollingResistance, WithRolling};
 use crate::space::Space;
 use crate::table::PairTable;
-use crate::tangential::{CundallStrack, Frictionless, Mindlin};
+use crate::tangential::{Convention, CundallStrack, Frictionless, Mindlin};
 
 mod contact;
 mod validate;
@@ -111,6 +111,11 @@ pub struct LawSpec {
     /// normal one (default 0).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tangential_damping: Option<f64>,
+    /// The `mindlin` spring's spin lever and sliding rule (default
+    /// [`Convention::Ours`]; [`Convention::Lammps`] matches LAMMPS's
+    /// `tangential mindlin`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub convention: Option<Convention>,
     /// Rolling resistance (off when absent).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rolling: Option<RollingResistance>,
@@ -163,6 +168,7 @@ impl LawSpec {
             gamma_t: 0.0,
             poisson: None,
             tangential_damping: None,
+            convention: None,
             rolling: None,
         }
     }

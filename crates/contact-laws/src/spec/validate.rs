@@ -68,6 +68,13 @@ impl LawSpec {
                         "absent unless tangential = \"mindlin\" (linear takes gamma_t)",
                     ));
                 }
+                if self.convention.is_some() {
+                    return Err(refused(
+                        "convention",
+                        f64::NAN,
+                        "absent unless tangential = \"mindlin\"",
+                    ));
+                }
             }
             TangentialForm::Mindlin => {
                 let Some(nu) = self.poisson else {

@@ -117,6 +117,7 @@ impl LawSpec {
                                     l.poisson.unwrap_or(0.3),
                                     l.tangential_damping.unwrap_or(0.0),
                                 )
+                                .map(|t| t.with_convention(l.convention.unwrap_or_default()))
                             };
                             let a = Contact::new(n, d, t(self)?);
                             let b = match o {

@@ -1,6 +1,9 @@
 //! [`Mindlin`]: the no-slip Mindlin tangential stiffness of Hertz contacts.
 
-use super::{TangentialInput, TangentialLaw, TangentialSpring, capped_spring};
+use super::{
+    Convention, TangentialInput, TangentialLaw, TangentialSpring, capped_spring,
+    lammps_capped_spring,
+};
 use crate::error::{ParameterError, non_negative, positive};
 use crate::space::Space;
 
@@ -24,7 +27,10 @@ use crate::space::Space;
 /// A 3D law: it needs the contact radius of a sphere pair (a 2D disk
 /// contact has no `a = sqrt(δ R)`), so [`crate::LawSpec`] refuses it in 2D.
 /// Like LAMMPS's `mindlin` (not `mindlin_rescale`), the spring `ξ` is not
-/// rescaled when `a` shrinks on unloading.
+/// rescaled when `a` shrinks on unloading. Its [`Mindlin::convention`] is
+/// ours by default; with [`Convention::Lammps`] the force is LAMMPS's
+/// `tangential mindlin` number for number, spinning and sliding contacts
+/// included.
 ///
 /// ```
 /// use contact_laws::Mindlin;
@@ -43,6 +49,8 @@ pub struct Mindlin {
     /// `x_γt ≥ 0`: the tangential dashpot as a multiple of the normal one
     /// (LAMMPS's `x_gammat`).
     pub damping_ratio: f64,
+    /// Whose spin lever and sliding rule ([`Convention`]).
+    pub convention: Convention,
 }
 
 impl Mindlin {
@@ -66,7 +74,13 @@ impl Mindlin {
             mu: non_negative("mu", mu)?,
             shear_modulus: Self::shear_modulus_of(e, poisson),
             damping_ratio: non_negative("tangential_damping", damping_ratio)?,
+            convention: Convention::Ours,
         })
+    }
+
+    /// The same law under `convention`.
+    pub fn with_convention(self, convention: Convention) -> Self {
+        Self { convention, ..self }
     }
 
     /// `G* = 3 (1 − ν) E* / (4 (2 − ν))`.
@@ -89,8 +103,22 @@ impl<S: Space> TangentialLaw<S> for Mindlin {
     fn force(&self, c: &TangentialInput<S>, history: &mut TangentialSpring<S>) -> S::Vector {
         let kt = self.stiffness(c.overlap, c.pair_diameter);
         let eta = self.damping_ratio * c.normal_damping;
-        let cap = self.mu * c.normal_force.max(0.0);
-        capped_spring(c, kt, eta, cap, history)
+        match self.convention {
+            Convention::Ours => {
+                capped_spring(c, kt, eta, self.mu * c.normal_force.max(0.0), history)
+            }
+            Convention::Lammps => {
+                lammps_capped_spring(c, kt, eta, self.mu * c.normal_force.abs(), history)
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn spin_lever(&self, radius: f64, overlap: f64) -> f64 {
+        match self.convention {
+            Convention::Ours => radius - 0.5 * overlap,
+            Convention::Lammps => radius,
+        }
     }
 
     fn energy(&self, overlap: f64, pair_diameter: f64, _: f64, h: &TangentialSpring<S>) -> f64 {

@@ -19,9 +19,12 @@
 //! `∝ sqrt(d_ij δ)` for Hertz (LAMMPS's `kt·sqrt(δR)` convention), with
 //! `κ = k_t/k_n` (default 2/7).
 //!
-//! On sliding the spring is rescaled so that `k_t ξ` alone meets the cap;
-//! LAMMPS rescales so that `k_t ξ + η_t v_t` does. The two agree whenever
-//! the tangential dashpot is off or the contact sticks.
+//! On sliding the force and the spring are scaled by one factor,
+//! `μ f_n/|f_t|`; LAMMPS instead sets the spring so that `k_t ξ + η_t v_t`
+//! is the capped force, caps at `μ |f_n|`, and takes a body's spin into
+//! `v_t` at its full radius `r` rather than at the contact point `r − δ/2`.
+//! [`Mindlin`] offers LAMMPS's three choices together as
+//! [`Convention::Lammps`], to match `tangential mindlin` number for number.
 //!
 //! [`Frictionless`] keeps no history and returns zero, and it tells the engine
 //! (through [`crate::ContactLaw::TANGENTIAL`]) that no spin is needed at all.
@@ -30,8 +33,42 @@ mod mindlin;
 
 pub use mindlin::Mindlin;
 
+use serde::{Deserialize, Serialize};
+
 use crate::error::{ParameterError, non_negative};
 use crate::space::Space;
+
+/// Whose kinematics and sliding rule a tangential law follows.
+///
+/// With `f_t = −k_t ξ − η_t v_t` the trial force:
+/// - [`Convention::Ours`]: the spin of body `i` enters the relative
+///   velocity at the contact point, `ω_i × (−(r_i − δ/2) n)`; the cap is
+///   `F_c = μ max(f_n, 0)`, and on sliding `f_t ← (F_c/|f_t|) f_t` and
+///   `ξ ← (F_c/|f_t|) ξ` (capping never stores energy in the spring);
+/// - [`Convention::Lammps`]: LAMMPS's (`pair granular`, 2021): the spin
+///   enters at the full radius, `ω_i × (−r_i n)`; the cap is `F_c = μ |f_n|`,
+///   and on sliding `f_t ← (F_c/|f_t|) f_t` and
+///   $$\boldsymbol\xi \leftarrow -\frac{\mathbf f_t + \eta_t \mathbf v_t}{k_t},$$
+///   so that spring plus dashpot give the capped force; a contact whose
+///   spring is still zero gets no friction that step (LAMMPS's `shrmag = 0`
+///   branch).
+///
+/// Torques act at `r − δ/2` in both (as in `pair granular`). The spin's
+/// lever differs by `δ/2r`: nothing in a settled bed, up to tens of percent
+/// for the grains an intruder presses at `v0 ~ v_b`. The sliding rules
+/// differ only while a contact slides with a tangential dashpot, or is
+/// attractive.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Convention {
+    /// Spin at the contact point; force and spring scaled together on
+    /// sliding; cap `μ max(f_n, 0)`.
+    #[default]
+    Ours,
+    /// LAMMPS's: spin at the full radius; on sliding the spring set so that
+    /// spring plus dashpot meet the cap `μ |f_n|`.
+    Lammps,
+}
 
 /// What a tangential law sees of a contact.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -76,6 +113,14 @@ pub trait TangentialLaw<S: Space>: Copy + core::fmt::Debug + Send + Sync + 'stat
     const ACTIVE: bool;
     /// Tangential force on `i`, updating the history.
     fn force(&self, contact: &TangentialInput<S>, history: &mut Self::History) -> S::Vector;
+    /// The branch length at which a body of radius `radius` brings its spin
+    /// into the relative velocity (see [`crate::ContactLaw::spin_lever`]):
+    /// the contact point, `r − δ/2`, unless the law follows another
+    /// [`Convention`].
+    #[inline(always)]
+    fn spin_lever(&self, radius: f64, overlap: f64) -> f64 {
+        radius - 0.5 * overlap
+    }
     /// Elastic energy in the tangential spring at overlap `overlap` (pair
     /// diameter `pair_diameter`, secant normal stiffness `normal_stiffness`).
     fn energy(
@@ -154,6 +199,35 @@ pub(crate) fn capped_spring<S: Space>(
         let scale = cap / ft_sq.sqrt();
         ft *= scale;
         xi_t *= scale;
+    }
+    history.displacement = xi_t;
+    ft
+}
+
+/// The capped spring–dashpot under [`Convention::Lammps`]: as
+/// [`capped_spring`], but on sliding `ξ = −(f_t + η_t v_t)/k_t` (no friction
+/// while `ξ = 0` or `k_t = 0`).
+#[inline(always)]
+pub(crate) fn lammps_capped_spring<S: Space>(
+    c: &TangentialInput<S>,
+    stiffness: f64,
+    damping: f64,
+    cap: f64,
+    history: &mut TangentialSpring<S>,
+) -> S::Vector {
+    let (n, v) = (&c.normal, &c.relative_velocity);
+    let vt = *v - *n * S::dot(v, n);
+    let mut xi_t = rotate_into_plane::<S>(history.displacement, n);
+    xi_t += vt * c.dt;
+    let mut ft = -(xi_t * stiffness) - vt * damping;
+    let ft_sq = S::norm_squared(&ft);
+    if ft_sq > cap * cap {
+        if S::norm_squared(&xi_t) > 0.0 && stiffness > 0.0 {
+            ft *= cap / ft_sq.sqrt();
+            xi_t = -(ft + vt * damping) * (1.0 / stiffness);
+        } else {
+            ft = S::zero();
+        }
     }
     history.displacement = xi_t;
     ft

@@ -394,3 +394,31 @@ fn rolling_slider_caps_the_torque_at_mu_r_f_n_r() {
         assert!(f.torque.dot(&c.relative_spin) < 0.0);
     }
 }
+
+#[test]
+fn the_convention_belongs_to_the_mindlin_spring() {
+    let hm = LawSpec {
+        convention: Some(Convention::Lammps),
+        ..LawSpec::hertz_mindlin(1.0e4, 0.5, 0.5, 0.3)
+    };
+    assert!(hm.validate().is_ok());
+    let linear = LawSpec {
+        tangential: TangentialForm::Linear,
+        poisson: None,
+        ..hm
+    };
+    assert_eq!(linear.validate().unwrap_err().field, "convention");
+    // Read from a file: kebab-case names, the default absent.
+    let read: LawSpec = serde_json::from_str(
+        r#"{"modulus": 1e4, "alpha": 1.5, "damping": "restitution", "restitution": 0.5,
+            "mu": 0.5, "tangential": "mindlin", "poisson": 0.3, "convention": "lammps"}"#,
+    )
+    .unwrap();
+    assert_eq!(read, hm);
+    let default = LawSpec::hertz_mindlin(1.0e4, 0.5, 0.5, 0.3);
+    assert!(
+        !serde_json::to_string(&default)
+            .unwrap()
+            .contains("convention")
+    );
+}

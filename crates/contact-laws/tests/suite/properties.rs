@@ -376,3 +376,149 @@ fn parameters_are_validated() {
         "restitution"
     );
 }
+
+/// LAMMPS's `tangential mindlin` step as `pair granular` writes it (rotate
+/// the spring into the tangent plane keeping its length, add `v_t dt`,
+/// `f_s = −k ξ − η v_t`, cap `μ |f_n|`, on sliding
+/// `ξ = −(F_c f_s/|f_s| + η v_t)/k`, or no force while `ξ = 0`).
+fn lammps_mindlin_step(
+    c: &TangentialInput<Dim3>,
+    k: f64,
+    eta: f64,
+    mu: f64,
+    xi: Vec3,
+) -> (Vec3, Vec3) {
+    let n = c.normal;
+    let vt = c.relative_velocity - n * c.relative_velocity.dot(&n);
+    let shrmag = xi.norm();
+    let mut h = xi - n * xi.dot(&n);
+    let prjmag = h.norm();
+    if prjmag > 0.0 {
+        h *= shrmag / prjmag;
+    }
+    h += vt * c.dt;
+    let mut fs = -h * k - vt * eta;
+    let fscrit = mu * c.normal_force.abs();
+    let fsmag = fs.norm();
+    if fsmag > fscrit {
+        if h.norm() != 0.0 {
+            h = -(fs * (fscrit / fsmag) + vt * eta) / k;
+            fs *= fscrit / fsmag;
+        } else {
+            fs = Vec3::zeros();
+        }
+    }
+    (fs, h)
+}
+
+fn tangential_input() -> impl Strategy<Value = TangentialInput<Dim3>> {
+    (
+        vec3(),
+        vec3(),
+        -50.0..200.0f64,
+        0.0..30.0f64,
+        1e-5..0.3f64,
+        0.3..3.0f64,
+        1e-4..1e-2f64,
+    )
+        .prop_filter("non-degenerate normal", |t| t.0.norm() > 1e-3)
+        .prop_map(|(n, v, f_n, eta_n, overlap, d, dt)| TangentialInput {
+            normal: n.normalize(),
+            relative_velocity: v * 5.0,
+            normal_force: f_n,
+            normal_stiffness: 1.0e3,
+            normal_damping: eta_n,
+            damping_scale: 1.0,
+            overlap,
+            pair_diameter: d,
+            effective_mass: 0.5,
+            dt,
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(1024))]
+
+    /// `convention = "lammps"`: the force and the spring are LAMMPS's, to
+    /// rounding (1e-12 of the force scale: a dozen rounded products in a
+    /// different order), sticking or sliding, attractive normal force
+    /// included; on sliding spring plus dashpot give the capped force.
+    #[test]
+    fn lammps_convention_is_lammps_mindlin(c in tangential_input(), xi in vec3(), mu in 0.0..1.5f64, x in 0.0..2.0f64, zero_spring in any::<bool>()) {
+        let law = Mindlin::new(mu, 1.0e4, 0.3, x).unwrap().with_convention(Convention::Lammps);
+        let start = if zero_spring { Vec3::zeros() } else { xi * 1e-2 };
+        let mut h = TangentialSpring { displacement: start };
+        let f = TangentialLaw::<Dim3>::force(&law, &c, &mut h);
+        let (k, eta) = (law.stiffness(c.overlap, c.pair_diameter), x * c.normal_damping);
+        let (fs, spring) = lammps_mindlin_step(&c, k, eta, mu, start);
+        let vt = c.relative_velocity - c.normal * c.relative_velocity.dot(&c.normal);
+        let scale = (k * spring.norm()).max(eta * vt.norm()).max(mu * c.normal_force.abs()).max(1e-300);
+        prop_assert!((f - fs).norm() <= 1e-12 * scale, "force {f:?} vs LAMMPS {fs:?}");
+        prop_assert!((h.displacement - spring).norm() * k <= 1e-12 * scale, "spring {:?} vs {spring:?}", h.displacement);
+        prop_assert!(f.norm() <= mu * c.normal_force.abs() * (1.0 + 1e-12) + 1e-14 * scale);
+        if f.norm() > 0.0 && f.norm() >= mu * c.normal_force.abs() * (1.0 - 1e-12) && mu * c.normal_force.abs() > 0.0 {
+            // Sliding: −k ξ − η v_t is the capped force.
+            prop_assert!((-(h.displacement * k) - vt * eta - f).norm() <= 1e-12 * scale);
+        }
+    }
+
+    /// Without a tangential dashpot and with a compressive normal force the
+    /// two conventions slide alike (to rounding).
+    #[test]
+    fn conventions_slide_alike_without_a_dashpot(mut c in tangential_input(), xi in vec3(), mu in 0.0..1.5f64) {
+        c.normal_force = c.normal_force.abs();
+        let ours = Mindlin::new(mu, 1.0e4, 0.3, 0.0).unwrap();
+        let theirs = ours.with_convention(Convention::Lammps);
+        let (mut a, mut b) = (TangentialSpring { displacement: xi * 1e-2 }, TangentialSpring { displacement: xi * 1e-2 });
+        let fa = TangentialLaw::<Dim3>::force(&ours, &c, &mut a);
+        let fb = TangentialLaw::<Dim3>::force(&theirs, &c, &mut b);
+        let k = ours.stiffness(c.overlap, c.pair_diameter);
+        let scale = (k * a.displacement.norm()).max(mu * c.normal_force).max(1e-300);
+        prop_assert!((fa - fb).norm() <= 1e-12 * scale);
+        prop_assert!((a.displacement - b.displacement).norm() * k <= 1e-12 * scale);
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(512))]
+
+    /// `convention = "lammps"` on a spinning pair, first step of its
+    /// history: the tangential force is LAMMPS's with the spin taken at the
+    /// full radii, `v_t` of `v_i − v_j − ω_i × r_i n − ω_j × r_j n` (1e-12
+    /// of the force scale, as above).
+    #[test]
+    fn lammps_convention_takes_the_spin_at_the_full_radius(p in pair3(), mu in 0.0..1.5f64) {
+        let law = Contact::new(
+            Hertzian::new(1.0e4).unwrap(),
+            Undamped,
+            Mindlin::new(mu, 1.0e4, 0.3, 0.0).unwrap().with_convention(Convention::Lammps),
+        );
+        let dt = 1e-3;
+        let mut h = TangentialSpring::default();
+        let f = pair_forces::<Dim3, _>(&law, &p, dt, &mut h).unwrap();
+        let n = p.separation.normalize();
+        let f_n = f.force.dot(&n);
+        let [ri, rj] = p.radii;
+        let [wi, wj] = p.angular_velocities;
+        let v = p.velocities[0] - p.velocities[1]
+            - <Dim3 as Space>::spin_velocity(&wi, &n) * ri
+            - <Dim3 as Space>::spin_velocity(&wj, &n) * rj;
+        let c = TangentialInput::<Dim3> {
+            normal: n,
+            relative_velocity: v,
+            normal_force: f_n,
+            normal_stiffness: 0.0,
+            normal_damping: 0.0,
+            damping_scale: 0.0,
+            overlap: f.overlap,
+            pair_diameter: pair_diameter(ri, rj),
+            effective_mass: p.effective_mass,
+            dt,
+        };
+        let k = law.tangential.stiffness(f.overlap, c.pair_diameter);
+        let (fs, _) = lammps_mindlin_step(&c, k, 0.0, mu, Vec3::zeros());
+        let ft = f.force - n * f_n;
+        let scale = f.force.norm().max(k * v.norm() * dt).max(1e-300);
+        prop_assert!((ft - fs).norm() <= 1e-12 * scale, "{ft:?} vs LAMMPS {fs:?}");
+    }
+}

@@ -29,6 +29,7 @@ fn law_scene_text() -> String {
     spec.intruder.lateral = vec![0.5, 0.5];
     spec.bed.law = contact_laws::LawSpec {
         tangential_damping: Some(0.5),
+        convention: Some(contact_laws::Convention::Lammps),
         rolling: Some(contact_laws::RollingResistance::new(100.0, 0.1, 0.05).unwrap()),
         ..contact_laws::LawSpec::hertz_mindlin(1.0e4, 0.5, 0.5, 0.3)
     };

@@ -70,6 +70,7 @@ const CHOICES: [(&str, &str, &[&str]); 3] = [
             "gamma_t",
             "poisson",
             "tangential_damping",
+            "convention",
         ],
     ),
     (
