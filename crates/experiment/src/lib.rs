@@ -43,6 +43,7 @@ pub mod sensitivity;
 pub mod store;
 pub mod study;
 pub mod table;
+pub mod verdict;
 mod whole;
 
 pub use batch::{Batch, Outcome, Progress, Shard};

@@ -29,17 +29,13 @@ fn ci(f: &PowerLawFit) -> String {
     )
 }
 
-/// Where `paper` lies against the interval of `f`, in words.
+/// Where `paper` lies against the interval of `f`, in words
+/// ([`crate::verdict::side`]).
 fn verdict(f: &PowerLawFit, paper: f64) -> &'static str {
-    let [lo, hi] = f.exponent_ci95;
-    if !(lo.is_finite() && hi.is_finite()) {
-        "no interval"
-    } else if lo <= paper && paper <= hi {
-        "inside"
-    } else if paper < lo {
-        "paper's value below the CI"
-    } else {
-        "paper's value above the CI"
+    match crate::verdict::side(f.exponent_ci95, paper) {
+        "below the interval" => "paper's value below the CI",
+        "above the interval" => "paper's value above the CI",
+        other => other,
     }
 }
 
@@ -165,8 +161,24 @@ pub fn exponents(sections: &[Section]) -> String {
         "| study | series | points used | F_max exponent ± se [95 % CI] | paper's 4/3 | t_max exponent ± se [95 % CI] | paper's −2/3 |\n|---|---|---:|---|---|---|---|"
     );
     let mut sentences = Vec::new();
+    let distinct = crate::verdict::distinct(sections);
+    // A label naming runs another study reports: the first one's.
+    let same_as = |study: &str, series: &str| {
+        distinct
+            .iter()
+            .find(|d| d.also.contains(&(study, series)))
+            .map(|d| format!("{} / {}", d.study, d.series))
+    };
     for sec in sections.iter().filter(|x| x.study.fitted) {
         for f in &sec.fits {
+            if let Some(first) = same_as(&sec.study.name, &f.series) {
+                let _ = writeln!(
+                    s,
+                    "| {} | {} | | the same runs as {first} (counted there) | | | |",
+                    sec.study.name, f.series
+                );
+                continue;
+            }
             match (&f.force, &f.time) {
                 (Some(ff), Some(tf)) => {
                     let _ = writeln!(
@@ -206,7 +218,7 @@ pub fn exponents(sections: &[Section]) -> String {
     let inside_t = sentences.iter().filter(|x| x.5 == "inside").count();
     let _ = writeln!(
         s,
-        "- 4/3 lies inside the 95 % interval of the F_max exponent for {inside_f} of {} series, and −2/3 inside that of t_max for {inside_t} of {}.",
+        "- 4/3 lies inside the 95 % interval of the F_max exponent for {inside_f} of {} distinct series, and −2/3 inside that of t_max for {inside_t} of {} (a series whose runs another study reports too is counted once).",
         sentences.len(),
         sentences.len()
     );
@@ -223,38 +235,44 @@ pub fn exponents(sections: &[Section]) -> String {
     s
 }
 
-/// F_max / (M g) at each fitted series' slowest speed (the paper: F_max ≈
-/// M g there), as one sentence.
+/// `(study / series, F_max/(M g))` at each distinct fitted series' slowest
+/// speed (the paper: F_max ≈ M g there), each set of runs once.
+pub fn plateau_ratios(sections: &[Section]) -> Vec<(String, f64)> {
+    let mut out = Vec::new();
+    for d in crate::verdict::distinct(sections) {
+        let done = &sections[d.at.0].results[d.at.1];
+        let runs: Vec<_> = done
+            .iter()
+            .filter(|d| d.failure.is_none())
+            .filter_map(|d| d.summary.as_ref())
+            .collect();
+        let Some(slowest) = runs.iter().map(|r| r.speed_ratio).reduce(f64::min) else {
+            continue;
+        };
+        let at: Vec<f64> = runs
+            .iter()
+            .filter(|r| r.speed_ratio <= slowest * (1.0 + 1e-9))
+            .map(|r| r.f_max_raw / r.weight)
+            .collect();
+        let mean = at.iter().sum::<f64>() / at.len() as f64;
+        out.push((format!("{} / {}", d.study, d.series), mean));
+    }
+    out
+}
+
+/// [`plateau_ratios`] as one sentence.
 fn plateau(sections: &[Section]) -> String {
-    let mut s = String::new();
-    let mut plateau = Vec::new();
-    for sec in sections.iter().filter(|sec| sec.study.fitted) {
-        for (series, done) in sec.study.series.iter().zip(&sec.results) {
-            let runs: Vec<_> = done
-                .iter()
-                .filter(|d| d.failure.is_none())
-                .filter_map(|d| d.summary.as_ref())
-                .collect();
-            let Some(slowest) = runs.iter().map(|r| r.speed_ratio).reduce(f64::min) else {
-                continue;
-            };
-            let at: Vec<f64> = runs
-                .iter()
-                .filter(|r| r.speed_ratio <= slowest * (1.0 + 1e-9))
-                .map(|r| r.f_max_raw / r.weight)
-                .collect();
-            let mean = at.iter().sum::<f64>() / at.len() as f64;
-            plateau.push(format!("{} / {} {mean:.2}", sec.study.name, series.label));
-        }
+    let plateau: Vec<String> = plateau_ratios(sections)
+        .iter()
+        .map(|(name, r)| format!("{name} {r:.2}"))
+        .collect();
+    if plateau.is_empty() {
+        return String::new();
     }
-    if !plateau.is_empty() {
-        let _ = writeln!(
-            s,
-            "- F_max/(M g) at each series' slowest speed (the paper's plateau is F_max ≈ M g): {}.",
-            plateau.join("; ")
-        );
-    }
-    s
+    format!(
+        "- F_max/(M g) at each series' slowest speed (the paper's plateau is F_max ≈ M g): {}.\n",
+        plateau.join("; ")
+    )
 }
 
 /// The runs that failed, each with its reason.
@@ -297,9 +315,25 @@ fn failures(sections: &[Section]) -> String {
 pub fn section(sec: &Section) -> String {
     let mut s = String::new();
     {
-        let _ = writeln!(s, "\n## {}: {}\n", sec.study.name, sec.study.title);
+        if sec.study.question.is_empty() {
+            let _ = writeln!(s, "\n## {}: {}\n", sec.study.name, sec.study.title);
+        } else {
+            let _ = writeln!(s, "\n## {}\n", sec.study.question);
+            let _ = writeln!(
+                s,
+                "*{}* (`studies/{}.toml`)\n",
+                sec.study.title, sec.study.name
+            );
+        }
         if !sec.study.claim.is_empty() {
-            let _ = writeln!(s, "*Question:* {}\n", sec.study.claim);
+            let _ = writeln!(s, "*The paper's claim:* {}\n", sec.study.claim);
+        }
+        if sec.study.fitted && !sec.fits.is_empty() {
+            let _ = writeln!(
+                s,
+                "**Answer** (computed from the 95 % intervals, `experiment::verdict`): {}\n",
+                crate::verdict::answer(&sec.fits)
+            );
         }
         if sec.study.fitted && sec.fits.len() > 1 {
             let _ = writeln!(s, "{}\n", collapse(&sec.fits));
@@ -468,11 +502,62 @@ mod tests {
             figures: Vec::new(),
         };
         let text = exponents(std::slice::from_ref(&sec));
-        assert!(text.contains("for 1 of 2 series"), "{text}");
+        assert!(text.contains("for 1 of 2 distinct series"), "{text}");
         assert!(
             text.contains("steep: F_max exponent 2.000 (4/3: paper's value below the CI)"),
             "{text}"
         );
         assert!(!text.contains("on 4/3: F_max"), "{text}");
+    }
+
+    /// A series whose runs another study reports is listed once, as "the
+    /// same runs", and left out of the counts and the differences.
+    #[test]
+    fn the_same_runs_are_counted_once() {
+        let mut runs = Vec::new();
+        for k in 0..8 {
+            let v = 10f64.powf(-2.0 + 0.25 * k as f64);
+            for s in [0.99, 1.01] {
+                runs.push(Run {
+                    series: "x".into(),
+                    speed_ratio: v,
+                    force: s * 0.5 * v.powf(1.1),
+                    time: s * 0.3 * v.powf(-2.0 / 3.0),
+                    weight: 1e-6,
+                });
+            }
+        }
+        let rules = Rules::default();
+        let section = |name: &str| {
+            let text = format!(
+                "name = \"{name}\"\n[speed_ratio]\nlist = [0.1]\n[[series]]\nlabel = \"x\"\n"
+            );
+            let study = crate::study::Study::from_text(
+                &text,
+                std::path::Path::new("s.toml"),
+                crate::study::Scale::Full,
+            )
+            .unwrap();
+            Section {
+                study,
+                results: vec![Vec::new()],
+                fits: vec![fit_series("x", &runs, &rules)],
+                figures: Vec::new(),
+            }
+        };
+        let sections = [section("first"), section("again")];
+        let text = exponents(&sections);
+        assert!(text.contains("for 0 of 1 distinct series"), "{text}");
+        assert!(
+            text.contains("| again | x | | the same runs as first / x (counted there) |"),
+            "{text}"
+        );
+        let diff = crate::verdict::differences(&sections, &[]);
+        assert_eq!(diff.matches("**first / x**").count(), 1, "{diff}");
+        assert!(!diff.contains("again / x"), "{diff}");
+        assert!(
+            diff.contains("1 distinct fitted series (1 labels"),
+            "{diff}"
+        );
     }
 }

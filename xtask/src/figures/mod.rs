@@ -285,6 +285,11 @@ fn assemble(
     s.push_str(&report::exponents(&fitted));
     s.push('\n');
     s.push_str(&report::sensitivity(&fitted));
+    s.push('\n');
+    s.push_str(&experiment::verdict::differences(
+        &fitted,
+        &report::plateau_ratios(&fitted),
+    ));
     for e in extra {
         s.push_str(&format!(
             "\n## {}\n\n![{}]({}.png)\n\n{} ([SVG]({}.svg))\n\n",

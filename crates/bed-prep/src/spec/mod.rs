@@ -43,6 +43,29 @@ impl Default for SizeDistribution {
     }
 }
 
+impl SizeDistribution {
+    /// The smallest diameter it can give, `d` of the groups (`D/d`, the
+    /// overlap in units of `d`).
+    ///
+    /// ```
+    /// use bed_prep::SizeDistribution;
+    /// assert_eq!(SizeDistribution::default().smallest(), 1.0);
+    /// let spread = SizeDistribution::Spread { diameter: 2.0, spread: 0.25 };
+    /// assert_eq!(spread.smallest(), 1.5);
+    /// ```
+    pub fn smallest(&self) -> f64 {
+        match self {
+            SizeDistribution::Bidisperse {
+                diameter, ratio, ..
+            } => diameter * ratio.min(1.0),
+            SizeDistribution::Spread { diameter, spread } => diameter * (1.0 - spread),
+            SizeDistribution::List { diameters } => {
+                diameters.iter().copied().fold(f64::INFINITY, f64::min)
+            }
+        }
+    }
+}
+
 /// How the container is closed sideways (the bottom is always a wall).
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

@@ -143,6 +143,8 @@ pub fn chart(figure: &Figure, study: &Study, results: &Results, fits: &[SeriesFi
         Plot::Running => plots::running(&mut c, &view),
         Plot::RawOverSmoothed => plots::raw_over_smoothed(&mut c, &view),
         Plot::ExponentMap => plots::exponent_map(&mut c, &view),
+        Plot::ExponentVsSize => plots::exponent_vs_size(&mut c, &view),
+        Plot::ForceVsSize => plots::force_vs_size(&mut c, &view),
         Plot::Boundary => plots::boundary(&mut c, &view),
         Plot::Traces => plots::traces(&mut c, &view),
     }
@@ -228,6 +230,7 @@ pub fn fit_chart(figure: &Figure, fits: &[SeriesFit], dimension: u8, alpha: f64)
     let study = Study {
         name: String::new(),
         title: figure.title.clone(),
+        question: String::new(),
         claim: String::new(),
         series: vec![crate::study::Series {
             label: String::new(),

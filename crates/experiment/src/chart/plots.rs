@@ -217,6 +217,66 @@ pub(super) fn force_vs_density(c: &mut Chart, v: &View<'_>) {
     ));
 }
 
+/// `F_max/unit` at the speed nearest `v0/v_b = 0.1` (in log) against D/d,
+/// one curve per label prefix (up to the first comma), every run shown.
+pub(super) fn force_vs_size(c: &mut Chart, v: &View<'_>) {
+    let View {
+        study,
+        results,
+        force_label,
+        ..
+    } = *v;
+    c.x_label = "D/d (intruder over smallest grain diameter)".into();
+    c.y_label = format!("{force_label} at v0/v_b nearest 0.1");
+    c.log_x = true;
+    c.log_y = true;
+    // Per label prefix: (D/d, mean, sd) points and every run's (D/d, F).
+    type Group = (String, Vec<(f64, f64, f64)>, Vec<(f64, f64)>);
+    let mut groups: Vec<Group> = Vec::new();
+    for (series, done) in study.series.iter().zip(results) {
+        let ok: Vec<_> = done
+            .iter()
+            .filter_map(|d| d.summary.as_ref().filter(|_| d.failure.is_none()))
+            .collect();
+        let distance = |s: f64| (s / 0.1).ln().abs();
+        let Some(at) = ok
+            .iter()
+            .map(|s| s.speed_ratio)
+            .min_by(|a, b| distance(*a).total_cmp(&distance(*b)))
+        else {
+            continue;
+        };
+        let f: Vec<f64> = ok
+            .iter()
+            .filter(|s| s.speed_ratio == at)
+            .map(|s| s.force)
+            .collect();
+        let scene = &series.scenes[0];
+        let size = scene.intruder.diameter / scene.bed.sizes.smallest();
+        let n = f.len() as f64;
+        let mean = f.iter().sum::<f64>() / n;
+        let sd = if f.len() > 1 {
+            (f.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+        } else {
+            f64::NAN
+        };
+        let prefix = series.label.split(',').next().unwrap_or("").to_string();
+        let g = match groups.iter_mut().find(|g| g.0 == prefix) {
+            Some(g) => g,
+            None => {
+                groups.push((prefix, Vec::new(), Vec::new()));
+                groups.last_mut().expect("pushed")
+            }
+        };
+        g.1.push((size, mean, sd));
+        g.2.extend(f.iter().map(|y| (size, *y)));
+    }
+    for (label, mut pts, runs) in groups {
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        c.curves.push(curve(&label, pts.into_iter(), runs));
+    }
+}
+
 pub(super) fn running(c: &mut Chart, v: &View<'_>) {
     let View { study, fits, .. } = *v;
     c.x_label = "v0 / v_b (window centre)".into();
@@ -292,18 +352,29 @@ pub(super) fn raw_over_smoothed(c: &mut Chart, v: &View<'_>) {
 }
 
 pub(super) fn exponent_map(c: &mut Chart, v: &View<'_>) {
-    let View { study, fits, .. } = *v;
     c.x_label = "bed prestress ρ_g g d / E*".into();
+    exponent_against(c, v, |s| s.bed.density * s.bed.gravity / s.bed.law.modulus);
+}
+
+/// The fitted F_max exponent against D/d (the smallest grain diameter).
+pub(super) fn exponent_vs_size(c: &mut Chart, v: &View<'_>) {
+    c.x_label = "D/d (intruder over smallest grain diameter)".into();
+    exponent_against(c, v, |s| s.intruder.diameter / s.bed.sizes.smallest());
+}
+
+/// The fitted F_max exponent with its interval against `x` of each
+/// series' first scene, one curve per label prefix (up to the first comma),
+/// with the paper's 4/3 and the shock and Poncelet slopes.
+fn exponent_against(c: &mut Chart, v: &View<'_>, x: impl Fn(&intruder::ImpactSpec) -> f64) {
+    let View { study, fits, .. } = *v;
     c.y_label = "fitted F_max exponent (95 % CI)".into();
     c.log_x = true;
-    // One curve per damping form: the series' label up to its comma.
     let mut forms: Vec<(String, Curve)> = Vec::new();
     for (series, f) in study.series.iter().zip(fits) {
         let (Some(ff), Some(scene)) = (&f.force, series.scenes.first()) else {
             continue;
         };
-        let b = &scene.bed;
-        let prestress = b.density * b.gravity / b.law.modulus;
+        let prestress = x(scene);
         let form = series.label.split(',').next().unwrap_or("").to_string();
         let entry = match forms.iter_mut().find(|x| x.0 == form) {
             Some(e) => e,

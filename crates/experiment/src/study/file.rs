@@ -3,7 +3,9 @@
 //! ```toml
 //! name = "fig3a"                 # optional (default: the file's stem)
 //! title = "…"                    # optional: the report's heading
-//! claim = "…"                    # optional: the question, for the report
+//! question = "…"                 # optional: the report's heading, a question
+//!                                # its answer line is computed from the fits
+//! claim = "…"                    # optional: what the paper claims
 //! scene = "scene.toml"           # optional: the scene to start from,
 //!                                # relative to this file (default: the
 //!                                # embedded default scene)
@@ -121,7 +123,10 @@ pub struct StudyFile {
     /// Title.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub title: Option<String>,
-    /// The question.
+    /// The question the study answers (the report's heading).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub question: Option<String>,
+    /// What the paper claims.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub claim: Option<String>,
     /// A scene file to start from (relative to the study file).
@@ -263,6 +268,7 @@ impl StudyFile {
         }
         Ok(Study {
             title: self.title.clone().unwrap_or_else(|| name.clone()),
+            question: self.question.clone().unwrap_or_default(),
             claim: self.claim.clone().unwrap_or_default(),
             name,
             series,

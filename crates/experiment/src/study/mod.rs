@@ -78,6 +78,12 @@ pub enum Plot {
     /// The fitted `F_max` exponent with its CI against the bed's prestress
     /// `ρ_g g d/E*`, one curve per label prefix (up to the first comma).
     ExponentMap,
+    /// The fitted `F_max` exponent with its CI against `D/d`, one curve
+    /// per label prefix (up to the first comma).
+    ExponentVsSize,
+    /// `F_max/unit` at the speed nearest `v0/v_b = 0.1` against `D/d`, one
+    /// curve per label prefix.
+    ForceVsSize,
     /// `F_max` relative to the widest bed against the bed's width over `D`.
     Boundary,
     /// `F_max` in scene units (SI for an SI scene) against `v0`.
@@ -132,7 +138,9 @@ pub struct Study {
     pub name: String,
     /// Title (the report's heading).
     pub title: String,
-    /// The question it answers, in a sentence (for the report).
+    /// The question it answers (the report's heading; empty: the title).
+    pub question: String,
+    /// What the paper claims, in a sentence (for the report).
     pub claim: String,
     /// The series.
     pub series: Vec<Series>,
