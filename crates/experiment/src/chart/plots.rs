@@ -383,6 +383,7 @@ fn exponent_against(c: &mut Chart, v: &View<'_>, x: impl Fn(&intruder::ImpactSpe
                     form.clone(),
                     Curve {
                         label: form.clone(),
+                        style: Some(super::style_of(&form)),
                         ..Curve::default()
                     },
                 ));
