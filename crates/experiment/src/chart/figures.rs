@@ -145,6 +145,7 @@ pub fn chart(figure: &Figure, study: &Study, results: &Results, fits: &[SeriesFi
         Plot::ExponentMap => plots::exponent_map(&mut c, &view),
         Plot::ExponentVsSize => plots::exponent_vs_size(&mut c, &view),
         Plot::ForceVsSize => plots::force_vs_size(&mut c, &view),
+        Plot::Plateau => super::plateau::plateau(&mut c, &view),
         Plot::Boundary => plots::boundary(&mut c, &view),
         Plot::Traces => plots::traces(&mut c, &view),
     }

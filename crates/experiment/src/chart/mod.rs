@@ -23,6 +23,7 @@ pub fn style_of(label: &str) -> usize {
 pub mod draw;
 pub mod figures;
 mod panel;
+mod plateau;
 mod plots;
 
 pub use draw::{draw, draw_grid};

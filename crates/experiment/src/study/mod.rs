@@ -84,6 +84,9 @@ pub enum Plot {
     /// `F_max/unit` at the speed nearest `v0/v_b = 0.1` against `D/d`, one
     /// curve per label prefix.
     ForceVsSize,
+    /// `F_max/(M g)` against `v0/v_b`: the early-stage peak and the run's
+    /// global maximum, every series, with `F_max = M g`.
+    Plateau,
     /// `F_max` relative to the widest bed against the bed's width over `D`.
     Boundary,
     /// `F_max` in scene units (SI for an SI scene) against `v0`.
