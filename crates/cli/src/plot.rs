@@ -115,6 +115,7 @@ fn table(dir: &Path) -> Result<Vec<PathBuf>, String> {
             plot,
             models: Vec::new(),
             series: None,
+            dimension: None,
         };
         let c = figures::fit_chart(&figure, &fits, first.dimension, first.alpha)
             .expect("force, time and running charts need only fits");

@@ -109,8 +109,16 @@ pub fn chart(figure: &Figure, study: &Study, results: &Results, fits: &[SeriesFi
             .as_ref()
             .is_none_or(|l| l.iter().any(|x| x == label))
     };
+    let of_dimension = |k: usize| {
+        figure.dimension.is_none_or(|d| {
+            study.series[k]
+                .scenes
+                .first()
+                .is_some_and(|s| s.bed.dimension == d)
+        })
+    };
     let picked: Vec<usize> = (0..study.series.len())
-        .filter(|&k| shown(&study.series[k].label))
+        .filter(|&k| shown(&study.series[k].label) && of_dimension(k))
         .collect();
     let fits: Vec<SeriesFit> = picked
         .iter()

@@ -400,7 +400,19 @@ fn exponent_against(c: &mut Chart, v: &View<'_>, x: impl Fn(&intruder::ImpactSpe
     }
     c.curves = forms.into_iter().map(|f| f.1).collect();
     c.hlines.push((4.0 / 3.0, "paper: 4/3".into()));
-    c.hlines.push((1.2, "shock: 2α/(α+1) = 6/5".into()));
+    // Shock theory's slope for each force exponent drawn.
+    let mut alphas: Vec<f64> = study
+        .series
+        .iter()
+        .filter_map(|s| s.scenes.first().map(|x| x.bed.law.alpha))
+        .collect();
+    alphas.sort_by(f64::total_cmp);
+    alphas.dedup();
+    for a in alphas {
+        let slope = 2.0 * a / (a + 1.0);
+        c.hlines
+            .push((slope, format!("shock, α = {a}: 2α/(α+1) = {slope:.3}")));
+    }
     c.hlines.push((2.0, "Poncelet: 2".into()));
 }
 

@@ -250,6 +250,7 @@ pub(super) fn default_figures(name: &str, fitted: bool) -> Vec<Figure> {
         plot,
         models: Vec::new(),
         series: None,
+        dimension: None,
     };
     let mut v = vec![
         fig("force", "F_max against v0/v_b", Plot::Force),

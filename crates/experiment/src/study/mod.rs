@@ -123,6 +123,10 @@ pub struct Figure {
     /// Only these series (by label); absent: every series.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub series: Option<Vec<String>>,
+    /// Only the series of this dimension (2 or 3; at every scale, unlike
+    /// labels); absent: both.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dimension: Option<u8>,
 }
 
 /// A legend entry and its scenes (speeds × positions).
