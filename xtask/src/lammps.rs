@@ -200,16 +200,7 @@ fn run_lammps(quick: bool, dir: &Path) -> Result<(LammpsRun, crate::Measurement,
     let skin = spec.skin;
     let mu = law.mu;
     let input = format!(
-        "# granimpact scene (c) for LAMMPS: written by `cargo xtask bench --vs-lammps`
-units lj
-atom_style sphere
-dimension 3
-boundary p p fm
-atom_modify map array
-neighbor {skin} multi
-comm_modify mode multi vel yes
-read_data bed.data
-pair_style gran/hertz/history {kn} {kt} {gn} {gt} {mu} 1
+        "{head}pair_style gran/hertz/history {kn} {kt} {gn} {gt} {mu} 1
 pair_coeff * *
 neigh_modify delay 0 every 1 check yes
 fix integrate all nve/sphere
@@ -221,6 +212,10 @@ fix record all print 1 \"${{fz}}\" file force.txt screen no
 thermo 500
 run {steps}
 ",
+        head = input_head(
+            "scene (c), written by `cargo xtask bench --vs-lammps`",
+            skin
+        ),
         g = spec.bed.gravity,
     );
     std::fs::write(dir.join("in.impact"), &input).map_err(|e| e.to_string())?;
@@ -296,6 +291,24 @@ pub(crate) fn write_impact_data(
     }
     std::fs::write(dir.join("bed.data"), data.to_text()).map_err(|e| e.to_string())?;
     Ok(atom_id)
+}
+
+/// The opening lines of an impact input: a 3D box with periodic sides, the
+/// bed and intruder read from `bed.data`, neighbour lists for a 10:1 size
+/// ratio with `skin`.
+pub(crate) fn input_head(what: &str, skin: f64) -> String {
+    format!(
+        "# granimpact {what}
+units lj
+atom_style sphere
+dimension 3
+boundary p p fm
+atom_modify map array
+neighbor {skin} multi
+comm_modify mode multi vel yes
+read_data bed.data
+"
+    )
 }
 
 /// Runs `lmp -in in.impact` in `dir` on one core; returns its log.

@@ -31,7 +31,7 @@ use dem_core::Parallelism;
 use experiment::study::{Scale, Study};
 use intruder::{ImpactSpec, run_impact};
 
-use crate::lammps::{lmp_found, read_forces, run_lmp, write_impact_data};
+use crate::lammps::{input_head, lmp_found, read_forces, run_lmp, write_impact_data};
 
 /// Options of `cargo xtask lammps-impact`.
 #[derive(Clone, Debug)]
@@ -93,16 +93,7 @@ fn lammps_run(
         .ok_or("unexpected pair_coeff line")?;
     let atom_id = write_impact_data(spec, bed, dir)?;
     let input = format!(
-        "# granimpact impact for LAMMPS: written by `cargo xtask lammps-impact`
-units lj
-atom_style sphere
-dimension 3
-boundary p p fm
-atom_modify map array
-neighbor {skin} multi
-comm_modify mode multi vel yes
-read_data bed.data
-{style}
+        "{head}{style}
 {coeff}
 neigh_modify delay 0 every 1 check yes
 fix integrate all nve/sphere
@@ -114,7 +105,7 @@ fix record all print 1 \"${{fz}}\" file force.txt screen no
 thermo 1000
 run {steps}
 ",
-        skin = spec.skin,
+        head = input_head("impact, written by `cargo xtask lammps-impact`", spec.skin),
         style = pair.pair_style,
         coeff = pair.pair_coeff,
         g = spec.bed.gravity,

@@ -145,7 +145,8 @@ pub struct SeriesFit {
     pub running: Vec<LocalSlope>,
 }
 
-fn mean_sd(v: &[f64]) -> (f64, f64) {
+/// Mean and sample standard deviation of `v` (sd NaN for one value).
+pub fn mean_sd(v: &[f64]) -> (f64, f64) {
     let n = v.len() as f64;
     let mean = v.iter().sum::<f64>() / n;
     let sd = if v.len() > 1 {

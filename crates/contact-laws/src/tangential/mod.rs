@@ -176,6 +176,23 @@ pub(crate) fn rotate_into_plane<S: Space>(xi: S::Vector, n: &S::Vector) -> S::Ve
     xi_t
 }
 
+/// The trial step of a spring law: `v_t`, the spring `ξ` rotated into the
+/// tangent plane plus `v_t dt`, and `f_t = −k_t ξ − η_t v_t` before the cap.
+#[inline(always)]
+fn trial_force<S: Space>(
+    c: &TangentialInput<S>,
+    stiffness: f64,
+    damping: f64,
+    history: &TangentialSpring<S>,
+) -> (S::Vector, S::Vector, S::Vector) {
+    let (n, v) = (&c.normal, &c.relative_velocity);
+    let vt = *v - *n * S::dot(v, n);
+    let mut xi_t = rotate_into_plane::<S>(history.displacement, n);
+    xi_t += vt * c.dt;
+    let ft = -(xi_t * stiffness) - vt * damping;
+    (vt, xi_t, ft)
+}
+
 /// The capped spring–dashpot shared by the spring laws: rotates the
 /// history, adds `v_t dt`, returns `−k_t ξ − η_t v_t` capped at `cap`
 /// (rescaling `ξ` with it).
@@ -187,11 +204,7 @@ pub(crate) fn capped_spring<S: Space>(
     cap: f64,
     history: &mut TangentialSpring<S>,
 ) -> S::Vector {
-    let (n, v) = (&c.normal, &c.relative_velocity);
-    let vt = *v - *n * S::dot(v, n);
-    let mut xi_t = rotate_into_plane::<S>(history.displacement, n);
-    xi_t += vt * c.dt;
-    let mut ft = -(xi_t * stiffness) - vt * damping;
+    let (_, mut xi_t, mut ft) = trial_force(c, stiffness, damping, history);
     let ft_sq = S::norm_squared(&ft);
     if ft_sq > cap * cap {
         // Sliding: scale force and spring together (branch taken rarely
@@ -215,11 +228,7 @@ pub(crate) fn lammps_capped_spring<S: Space>(
     cap: f64,
     history: &mut TangentialSpring<S>,
 ) -> S::Vector {
-    let (n, v) = (&c.normal, &c.relative_velocity);
-    let vt = *v - *n * S::dot(v, n);
-    let mut xi_t = rotate_into_plane::<S>(history.displacement, n);
-    xi_t += vt * c.dt;
-    let mut ft = -(xi_t * stiffness) - vt * damping;
+    let (vt, mut xi_t, mut ft) = trial_force(c, stiffness, damping, history);
     let ft_sq = S::norm_squared(&ft);
     if ft_sq > cap * cap {
         if S::norm_squared(&xi_t) > 0.0 && stiffness > 0.0 {

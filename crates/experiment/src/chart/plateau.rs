@@ -26,13 +26,7 @@ fn by_speed(
                 .filter(|r| r.speed_ratio == v)
                 .map(|r| ratio(r))
                 .collect();
-            let n = y.len() as f64;
-            let mean = y.iter().sum::<f64>() / n;
-            let sd = if y.len() > 1 {
-                (y.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-            } else {
-                f64::NAN
-            };
+            let (mean, sd) = scaling_fit::protocol::mean_sd(&y);
             (v, mean, sd)
         })
         .collect();

@@ -200,13 +200,7 @@ pub(super) fn force_vs_density(c: &mut Chart, v: &View<'_>) {
             .collect();
         let density = series.scenes[0].intruder.density / series.scenes[0].bed.density;
         runs.extend(f.iter().map(|y| (density, *y)));
-        let n = f.len() as f64;
-        let mean = f.iter().sum::<f64>() / n;
-        let sd = if f.len() > 1 {
-            (f.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-        } else {
-            f64::NAN
-        };
+        let (mean, sd) = scaling_fit::protocol::mean_sd(&f);
         pts.push((density, mean, sd));
     }
     pts.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -253,13 +247,7 @@ pub(super) fn force_vs_size(c: &mut Chart, v: &View<'_>) {
             .collect();
         let scene = &series.scenes[0];
         let size = scene.intruder.diameter / scene.bed.sizes.smallest();
-        let n = f.len() as f64;
-        let mean = f.iter().sum::<f64>() / n;
-        let sd = if f.len() > 1 {
-            (f.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-        } else {
-            f64::NAN
-        };
+        let (mean, sd) = scaling_fit::protocol::mean_sd(&f);
         let prefix = series.label.split(',').next().unwrap_or("").to_string();
         let g = match groups.iter_mut().find(|g| g.0 == prefix) {
             Some(g) => g,
@@ -436,16 +424,7 @@ pub(super) fn boundary(c: &mut Chart, v: &View<'_>) {
             }
         }
         by.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let stats = |f: &[f64]| {
-            let n = f.len() as f64;
-            let m = f.iter().sum::<f64>() / n;
-            let sd = if f.len() > 1 {
-                (f.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-            } else {
-                f64::NAN
-            };
-            (m, sd)
-        };
+        let stats = scaling_fit::protocol::mean_sd;
         let Some(reference) = by.last().map(|x| stats(&x.1).0) else {
             continue;
         };
