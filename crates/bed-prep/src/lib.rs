@@ -18,6 +18,7 @@
 //! ```
 
 pub mod cache;
+pub mod engine;
 pub mod error;
 pub mod file;
 mod finish;

@@ -31,7 +31,6 @@
 //! partners' reactions, not their total force.
 
 use contact_laws::Space;
-use rayon::prelude::*;
 
 use crate::error::{DemError, check_positive};
 use crate::parallel::CHUNK;
@@ -61,13 +60,116 @@ impl ActiveRegion {
     }
 }
 
-/// After the kick: woken bodies become active, marked frozen bodies wake
-/// (their summed partial reactions in `new_force` and `new_torque` cleared,
-/// so that their first full pass starts from zero), and every moving body's
-/// disturbed flag is set from its new force. Returns how many bodies move
-/// (woken or active).
+/// The moving bodies (woken or active) by local index, in increasing
+/// order, cut at the boundaries of the fixed chunks of [`CHUNK`] bodies:
+/// the per-step passes visit these and nothing else, so their cost follows
+/// the active region, not the bed.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Movers {
+    /// Local indices of the moving bodies, increasing.
+    pub index: Vec<u32>,
+    /// The moving bodies of chunk `c` are `index[spans[c]..spans[c + 1]]`.
+    spans: Vec<u32>,
+}
+
+impl Movers {
+    /// The bodies whose mobility is not frozen (an O(N) scan: at a rebuild,
+    /// which re-sorts the bodies, and when the region is switched on).
+    pub fn from_mobility(mobility: &[u8]) -> Self {
+        let index = (0..mobility.len() as u32)
+            .filter(|&i| mobility[i as usize] != FROZEN)
+            .collect();
+        let mut m = Self {
+            index,
+            spans: Vec::new(),
+        };
+        m.cut(mobility.len());
+        m
+    }
+
+    fn cut(&mut self, n: usize) {
+        let chunks = n.div_ceil(CHUNK);
+        self.spans.clear();
+        self.spans.reserve(chunks + 1);
+        let mut k = 0usize;
+        for c in 0..chunks {
+            self.spans.push(k as u32);
+            let end = ((c + 1) * CHUNK) as u32;
+            while k < self.index.len() && self.index[k] < end {
+                k += 1;
+            }
+        }
+        self.spans.push(k as u32);
+    }
+
+    /// Heap bytes held.
+    pub fn heap_bytes(&self) -> usize {
+        crate::memory::bytes(&self.index) + crate::memory::bytes(&self.spans)
+    }
+
+    /// The moving bodies of chunk `c` as indices local to the chunk.
+    #[inline(always)]
+    pub fn in_chunk(&self, c: usize) -> impl Iterator<Item = usize> + '_ {
+        let (a, b) = (self.spans[c] as usize, self.spans[c + 1] as usize);
+        self.index[a..b]
+            .iter()
+            .map(move |&i| i as usize - c * CHUNK)
+    }
+
+    /// Whether a body of `range` moves.
+    pub fn any_in(&self, range: std::ops::Range<u32>) -> bool {
+        let k = self.index.partition_point(|&i| i < range.start);
+        k < self.index.len() && self.index[k] < range.end
+    }
+
+    /// Adds the bodies `woken` (increasing, none already listed) of `n`.
+    fn merge(&mut self, woken: &[u32], n: usize) {
+        if woken.is_empty() {
+            return;
+        }
+        let old = std::mem::take(&mut self.index);
+        let mut index = Vec::with_capacity(old.len() + woken.len());
+        let (mut a, mut b) = (0, 0);
+        while a < old.len() || b < woken.len() {
+            if b == woken.len() || (a < old.len() && old[a] < woken[b]) {
+                index.push(old[a]);
+                a += 1;
+            } else {
+                index.push(woken[b]);
+                b += 1;
+            }
+        }
+        self.index = index;
+        self.cut(n);
+    }
+}
+
+/// Calls `f` with the chunk-local index of every body of chunk `c` (`len`
+/// bodies) that the pass visits: all of them without an active region, else
+/// the moving ones.
+#[inline(always)]
+pub(crate) fn each_in_chunk(
+    movers: Option<&Movers>,
+    c: usize,
+    len: usize,
+    mut f: impl FnMut(usize),
+) {
+    match movers {
+        None => (0..len).for_each(f),
+        Some(m) => m.in_chunk(c).for_each(&mut f),
+    }
+}
+
+/// After the kick: woken bodies become active, the bodies marked in the
+/// force pass (`marked`, frozen, each once) wake (their summed partial
+/// reactions in `new_force` and `new_torque` cleared, so that their first
+/// full pass starts from zero), and every moving body's disturbed flag is
+/// set from its new force. Visits the moving and the marked bodies only.
+/// Returns how many bodies move (woken or active).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn update<S: Space>(
+    movers: &mut Movers,
+    mut marked: Vec<u32>,
     mobility: &mut [u8],
     disturbed: &mut [u8],
     wake: &mut [u32],
@@ -76,58 +178,30 @@ pub(crate) fn update<S: Space>(
     force: &[S::Vector],
     rest_force: &[S::Vector],
     tolerance: f64,
-    pool: &rayon::ThreadPool,
 ) -> usize {
     let tol_sq = tolerance * tolerance;
-    pool.install(|| {
-        let moving = mobility
-            .par_chunks_mut(CHUNK)
-            .zip(disturbed.par_chunks_mut(CHUNK))
-            .zip(wake.par_chunks_mut(CHUNK))
-            .zip(new_force.par_chunks_mut(CHUNK))
-            .enumerate()
-            .map(|(c, (((m, dist), w), nf))| {
-                let base = c * CHUNK;
-                let mut moving = 0;
-                for li in 0..m.len() {
-                    let i = base + li;
-                    let marked = w[li] > 0;
-                    if marked {
-                        w[li] = 0;
-                    }
-                    m[li] = match m[li] {
-                        FROZEN if marked => {
-                            nf[li] = S::zero();
-                            WOKEN
-                        }
-                        FROZEN => FROZEN,
-                        _ => ACTIVE,
-                    };
-                    // A body woken just now has only a partial force: it is
-                    // judged after its first full pass.
-                    dist[li] = u8::from(
-                        m[li] == ACTIVE && S::norm_squared(&(force[i] - rest_force[i])) > tol_sq,
-                    );
-                    moving += usize::from(m[li] != FROZEN);
-                }
-                moving
-            })
-            .sum::<usize>();
-        // After the pass, `WOKEN` marks exactly the bodies woken just now.
+    for &i in &movers.index {
+        let i = i as usize;
+        mobility[i] = ACTIVE;
+        disturbed[i] = u8::from(S::norm_squared(&(force[i] - rest_force[i])) > tol_sq);
+    }
+    marked.sort_unstable();
+    marked.dedup();
+    for &i in &marked {
+        let i = i as usize;
+        wake[i] = 0;
+        debug_assert_eq!(mobility[i], FROZEN);
+        // A body woken just now has only a partial force: it is judged
+        // after its first full pass.
+        mobility[i] = WOKEN;
+        disturbed[i] = 0;
+        new_force[i] = S::zero();
         if !new_torque.is_empty() {
-            new_torque
-                .par_chunks_mut(CHUNK)
-                .zip(mobility.par_chunks(CHUNK))
-                .for_each(|(t, m)| {
-                    for (t, &m) in t.iter_mut().zip(m) {
-                        if m == WOKEN {
-                            *t = S::zero_angular();
-                        }
-                    }
-                });
+            new_torque[i] = S::zero_angular();
         }
-        moving
-    })
+    }
+    movers.merge(&marked, mobility.len());
+    movers.index.len()
 }
 
 impl<S: Space, L: contact_laws::ContactLaw<S>> crate::Simulation<S, L> {
@@ -181,7 +255,7 @@ impl<S: Space, L: contact_laws::ContactLaw<S>> crate::Simulation<S, L> {
         p.mobility = mobility;
         p.disturbed = vec![0; n];
         p.rest_force = p.force.clone();
-        self.moving = moving.len();
+        self.movers = Movers::from_mobility(&p.mobility);
         self.active = Some(region);
         Ok(())
     }
@@ -193,6 +267,7 @@ impl<S: Space, L: contact_laws::ContactLaw<S>> crate::Simulation<S, L> {
         p.mobility = Vec::new();
         p.disturbed = Vec::new();
         p.rest_force = Vec::new();
+        self.movers = Movers::default();
         self.active = None;
     }
 
@@ -204,7 +279,7 @@ impl<S: Space, L: contact_laws::ContactLaw<S>> crate::Simulation<S, L> {
     /// How many bodies move: all of them with the region off.
     pub fn moving_count(&self) -> usize {
         if self.active.is_some() {
-            self.moving
+            self.movers.index.len()
         } else {
             self.particles.len()
         }

@@ -128,6 +128,17 @@ impl<'a, T: Copy + core::ops::AddAssign> Window<'a, T> {
         }
     }
 
+    /// `v[i]` (panics if `i` is outside the window).
+    #[inline(always)]
+    pub fn get(&self, i: usize) -> T {
+        let k = i.wrapping_sub(self.main_start);
+        if k < self.main.len() {
+            self.main[k]
+        } else {
+            self.extra[i - self.extra_start]
+        }
+    }
+
     /// `v[i] += x` (panics if `i` is outside the window: a broken colouring
     /// can never race, only stop).
     #[inline(always)]

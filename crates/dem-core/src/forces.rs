@@ -13,7 +13,7 @@ use contact_laws::{
 };
 use rayon::prelude::*;
 
-use crate::active::FROZEN;
+use crate::active::{FROZEN, Movers};
 use crate::colour::{Window, windows};
 use crate::domain::{Periods, Wall};
 use crate::neighbor::NeighborList;
@@ -96,7 +96,7 @@ impl<S: Space, L: ContactLaw<S>> Owners<'_, S, L> {
         wall_base: usize,
         force: &mut Window<'_, S::Vector>,
         torque: &mut Window<'_, S::Angular>,
-        wake: &mut Window<'_, u32>,
+        wake: &mut Marks<'_, '_>,
         peak: &mut OverlapPeak,
     ) {
         let pairs = self.offsets[i] as usize..self.offsets[i + 1] as usize;
@@ -120,6 +120,24 @@ impl<S: Space, L: ContactLaw<S>> Owners<'_, S, L> {
     }
 }
 
+/// The wake marks a slab's owners make: a count per body in the slab's
+/// window, and each body marked for the first time in `marked`, so that the
+/// wake-up visits the marked bodies only.
+pub(crate) struct Marks<'w, 'v> {
+    count: Window<'w, u32>,
+    marked: &'v mut Vec<u32>,
+}
+
+impl Marks<'_, '_> {
+    #[inline(always)]
+    fn mark(&mut self, i: usize) {
+        if self.count.get(i) == 0 {
+            self.marked.push(i as u32);
+        }
+        self.count.add(i, 1);
+    }
+}
+
 /// Adds the contact forces of owner `i`'s pairs (`partners`, `history`) and
 /// walls (`wall_ids`, `wall_history`) to `i` and (reactions) to its
 /// partners, all of which lie in the windows. With `ACTIVE` (the active
@@ -140,7 +158,7 @@ fn owner_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool, const ACTIVE: bo
     dt: f64,
     force: &mut Window<'_, S::Vector>,
     torque: &mut Window<'_, S::Angular>,
-    wake: &mut Window<'_, u32>,
+    wake: &mut Marks<'_, '_>,
     peak: &mut OverlapPeak,
 ) {
     let rot = L::TANGENTIAL;
@@ -177,10 +195,10 @@ fn owner_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool, const ACTIVE: bo
                     continue;
                 }
                 if state.disturbed[j] != 0 {
-                    wake.add(i, 1);
+                    wake.mark(i);
                 }
             } else if !moving_j && state.disturbed[i] != 0 {
-                wake.add(j, 1);
+                wake.mark(j);
             }
         }
         let mut d = xi - state.position[j];
@@ -270,7 +288,9 @@ fn owner_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool, const ACTIVE: bo
 
 /// The force pass: adds every contact force into `force` and `torque`
 /// (which must hold zeros), the slabs in three colours and then the serial
-/// owners. Returns the overlap peak.
+/// owners. With `ACTIVE`, only slabs next to a moving body (`movers`) are
+/// visited. Returns the overlap peak and the bodies marked to wake (each
+/// once, in no particular order).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool, const ACTIVE: bool>(
     law: &L,
@@ -278,12 +298,13 @@ pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool, const 
     force: &mut [S::Vector],
     torque: &mut [S::Angular],
     wake: &mut [u32],
+    movers: Option<&Movers>,
     list: &mut NeighborList<L::History>,
     walls: &[Wall<S>],
     periods: Periods,
     dt: f64,
     pool: &rayon::ThreadPool,
-) -> OverlapPeak {
+) -> (OverlapPeak, Vec<u32>) {
     let n = force.len();
     let bounds = &list.slab_bounds;
     let offsets = &list.offsets;
@@ -305,14 +326,10 @@ pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool, const 
     // With the active region: whether a slab or one next to it (where a
     // non-serial owner's partners lie) holds a moving body; the others
     // have nothing to compute.
-    let near_moving: Vec<bool> = if ACTIVE {
+    let near_moving: Vec<bool> = if let (true, Some(movers)) = (ACTIVE, movers) {
         let moving: Vec<bool> = bounds
             .windows(2)
-            .map(|w| {
-                state.mobility[w[0] as usize..w[1] as usize]
-                    .iter()
-                    .any(|&m| m != FROZEN)
-            })
+            .map(|w| movers.any_in(w[0]..w[1]))
             .collect();
         let slabs = moving.len();
         (0..slabs)
@@ -357,6 +374,7 @@ pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool, const 
     }
     // One `install` for the three colours: each would otherwise cost a
     // wake-up of the pool (measurable at one thread).
+    let mut marked = Vec::new();
     let mut peak = pool.install(|| {
         let mut peak = OverlapPeak::NONE;
         for (colour, chunks) in colours.into_iter().enumerate() {
@@ -368,11 +386,16 @@ pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool, const 
                 .zip(fw)
                 .zip(tw)
                 .zip(ww)
-                .map(|(((c, mut fw), mut tw), mut ww)| {
+                .map(|(((c, mut fw), mut tw), ww)| {
                     let mut peak = OverlapPeak::NONE;
+                    let mut marked = Vec::new();
                     if ACTIVE && !near_moving[c.slab] {
-                        return peak;
+                        return (peak, marked);
                     }
+                    let mut ww = Marks {
+                        count: ww,
+                        marked: &mut marked,
+                    };
                     // Serial owners of this slab are skipped here.
                     let mut next = serial.partition_point(|&o| (o as usize) < c.owners.start);
                     for i in c.owners.clone() {
@@ -392,16 +415,22 @@ pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool, const 
                             &mut peak,
                         );
                     }
-                    peak
+                    (peak, marked)
                 })
-                .reduce(|| OverlapPeak::NONE, OverlapPeak::max);
-            peak = peak.max(p);
+                .collect::<Vec<_>>();
+            for (p, m) in p {
+                peak = peak.max(p);
+                marked.extend_from_slice(&m);
+            }
         }
         peak
     });
     // The serial owners, one at a time, in index order, over whole arrays.
     let (mut fw, mut tw) = (Window::whole(force), Window::whole(torque));
-    let mut ww = Window::whole(wake);
+    let mut ww = Marks {
+        count: Window::whole(wake),
+        marked: &mut marked,
+    };
     for &i in serial {
         owners.run::<PERIODIC, ACTIVE>(
             i as usize,
@@ -415,5 +444,5 @@ pub(crate) fn pair_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool, const 
             &mut peak,
         );
     }
-    peak
+    (peak, marked)
 }

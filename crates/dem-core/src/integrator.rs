@@ -26,7 +26,8 @@
 //! second order, time-reversible and symplectic.
 //!
 //! With the active region on ([`crate::active`]), only active bodies drift
-//! and kick; the others keep their position and velocity.
+//! and kick; the others keep their position and velocity, and both passes
+//! visit the moving bodies only (`active::Movers`).
 //!
 //! Both passes run over fixed chunks in parallel; each particle's update
 //! reads only its own data, so the result does not depend on the thread
@@ -35,19 +36,21 @@
 use contact_laws::Space;
 use rayon::prelude::*;
 
-use crate::active::{ACTIVE, FROZEN};
+use crate::active::{ACTIVE, Movers, each_in_chunk};
 use crate::parallel::CHUNK;
 
 /// The closing pass: moves the new forces (`new_force`, summed by the force
 /// pass) into `force`, resetting `new_force` to zero; then, if `kick`, the
 /// velocity completion `v = ṽ + ½ dt (F_new − F_old)/m` (and the same for
-/// spin), for active bodies only when `mobility` is not empty. A frozen
+/// spin); with `movers` (the active region), for the moving bodies only,
+/// and the velocity for the active ones among them. A frozen
 /// body is left alone: its summed reactions stay in `new_force` (reset when
 /// it wakes, `crate::active::update`). Returns the first particle whose
 /// force or velocity is not finite.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn kick_pass<S: Space>(
     rot: bool,
+    movers: Option<&Movers>,
     mobility: &[u8],
     new_force: &mut [S::Vector],
     new_torque: &mut [S::Angular],
@@ -61,8 +64,7 @@ pub(crate) fn kick_pass<S: Space>(
     kick: bool,
     pool: &rayon::ThreadPool,
 ) -> Option<usize> {
-    let every = mobility.is_empty();
-    let moves = |i: usize| every || mobility[i] == ACTIVE;
+    let moves = |i: usize| movers.is_none() || mobility[i] == ACTIVE;
     pool.install(|| {
         let bad_force = force
             .par_chunks_mut(CHUNK)
@@ -72,11 +74,8 @@ pub(crate) fn kick_pass<S: Space>(
             .filter_map(|(c, ((f, v), nf))| {
                 let base = c * CHUNK;
                 let mut bad = None;
-                for li in 0..f.len() {
+                each_in_chunk(movers, c, f.len(), |li| {
                     let i = base + li;
-                    if !every && mobility[i] == FROZEN {
-                        continue;
-                    }
                     let fi = std::mem::replace(&mut nf[li], S::zero());
                     if kick && moves(i) {
                         v[li] += (fi - f[li]) * (inv_mass[i] * half_dt);
@@ -85,7 +84,7 @@ pub(crate) fn kick_pass<S: Space>(
                     if bad.is_none() && !(S::is_finite(&fi) && S::is_finite(&v[li])) {
                         bad = Some(i);
                     }
-                }
+                });
                 bad
             })
             .min();
@@ -100,11 +99,8 @@ pub(crate) fn kick_pass<S: Space>(
             .filter_map(|(c, ((t, w), nt))| {
                 let base = c * CHUNK;
                 let mut bad = None;
-                for li in 0..t.len() {
+                each_in_chunk(movers, c, t.len(), |li| {
                     let i = base + li;
-                    if !every && mobility[i] == FROZEN {
-                        continue;
-                    }
                     let ti = std::mem::replace(&mut nt[li], S::zero_angular());
                     if kick && moves(i) {
                         w[li] += (ti - t[li]) * (inv_inertia[i] * half_dt);
@@ -113,7 +109,7 @@ pub(crate) fn kick_pass<S: Space>(
                     if bad.is_none() && !S::angular_is_finite(&w[li]) {
                         bad = Some(i);
                     }
-                }
+                });
                 bad
             })
             .min();
@@ -127,11 +123,13 @@ pub(crate) fn kick_pass<S: Space>(
 /// Opening half of velocity Verlet (after the drag factor `decay`, if not 1):
 /// `v_{n+½} = v_n + ½ dt a_n`,
 /// `x += dt v_{n+½}`, then stores the predicted `ṽ = v_{n+½} + ½ dt a_n`
-/// (same for spin), for active bodies only when `mobility` is not empty.
-/// Returns the largest squared displacement since the last rebuild.
+/// (same for spin); with `movers` (the active region), for the active
+/// bodies among them only. Returns the largest squared displacement since
+/// the last rebuild.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn drift_pass<S: Space>(
     rot: bool,
+    movers: Option<&Movers>,
     mobility: &[u8],
     position: &mut [S::Vector],
     velocity: &mut [S::Vector],
@@ -147,7 +145,6 @@ pub(crate) fn drift_pass<S: Space>(
     pool: &rayon::ThreadPool,
 ) -> f64 {
     let half = 0.5 * dt;
-    let every = mobility.is_empty();
     pool.install(|| {
         position
             .par_chunks_mut(CHUNK)
@@ -157,10 +154,10 @@ pub(crate) fn drift_pass<S: Space>(
             .map(|(c, ((x, v), w))| {
                 let base = c * CHUNK;
                 let mut max_sq: f64 = 0.0;
-                for li in 0..x.len() {
+                each_in_chunk(movers, c, x.len(), |li| {
                     let i = base + li;
-                    if !every && mobility[i] != ACTIVE {
-                        continue;
+                    if movers.is_some() && mobility[i] != ACTIVE {
+                        return;
                     }
                     if decay != 1.0 {
                         v[li] *= decay;
@@ -176,7 +173,7 @@ pub(crate) fn drift_pass<S: Space>(
                         w[li] += torque[i] * (inv_inertia[i] * dt);
                     }
                     max_sq = max_sq.max(S::norm_squared(&(x[li] - reference[i])));
-                }
+                });
                 max_sq
             })
             .reduce(|| 0.0, f64::max)

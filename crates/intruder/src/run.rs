@@ -17,8 +17,7 @@
 use std::ops::ControlFlow;
 
 use bed_prep::Bed;
-use contact_laws::{ContactLaw, LawVisitor};
-use dem_core::{Dim2, Dim3, Parallelism, Simulation, Space};
+use dem_core::{Dim2, Dim3, Engine, Parallelism, Space};
 
 use crate::early::EarlyRule;
 use crate::error::ImpactError;
@@ -137,7 +136,9 @@ fn visit_3d(
     visit_in(spec, bed, owned, parallelism, snapshots)
 }
 
-/// Runs the impact under the scene's kind table.
+/// Runs the impact under the scene's kind table: one law per kind pair, the
+/// intruder's contacts under the intruder law (the grain law when the scene
+/// gives none), whatever its size.
 fn visit_in<S: Space>(
     spec: &ImpactSpec,
     bed: &Bed<S>,
@@ -145,17 +146,7 @@ fn visit_in<S: Space>(
     parallelism: Parallelism,
     snapshots: Option<Snapshots<'_>>,
 ) -> Result<ImpactRecord, ImpactError> {
-    let runner = Runner {
-        spec,
-        bed,
-        owned,
-        parallelism,
-        snapshots,
-    };
-    // One law per kind pair: the intruder's contacts take the intruder law
-    // (the grain law when the scene gives none), whatever its size.
-    let intruder_law = spec.intruder.law.as_ref().unwrap_or(&spec.bed.law);
-    spec.bed.law.visit_table::<S, _>(intruder_law, runner)?
+    impact(spec, bed, owned, parallelism, snapshots)
 }
 
 /// The scene, the bed and the space must agree: the dimension, and the box
@@ -189,28 +180,6 @@ fn check_bed<S: Space>(spec: &ImpactSpec, bed: &Bed<S>) -> Result<(), ImpactErro
     Ok(())
 }
 
-struct Runner<'a, S: Space> {
-    spec: &'a ImpactSpec,
-    bed: &'a Bed<S>,
-    owned: Owned<S>,
-    parallelism: Parallelism,
-    snapshots: Option<Snapshots<'a>>,
-}
-
-impl<S: Space> LawVisitor<S> for Runner<'_, S> {
-    type Output = Result<ImpactRecord, ImpactError>;
-    fn visit<L: ContactLaw<S> + Copy + core::fmt::Debug + 'static>(self, law: L) -> Self::Output {
-        impact::<S, L>(
-            self.spec,
-            self.bed,
-            self.owned,
-            law,
-            self.parallelism,
-            self.snapshots,
-        )
-    }
-}
-
 /// Where the intruder of `spec` starts above `bed`: at its lateral position,
 /// as high as needed to clear every grain under it, plus `gap` mean grain
 /// diameters.
@@ -219,7 +188,7 @@ pub fn launch_position<S: Space>(spec: &ImpactSpec, bed: &Bed<S>) -> S::Vector {
 }
 
 /// The intruder's sample now.
-fn sample<S: Space, L: ContactLaw<S>>(s: &Simulation<S, L>, id: u32, mass: f64, g: f64) -> Sample {
+fn sample<S: Space>(s: &dyn Engine<S>, id: u32, mass: f64, g: f64) -> Sample {
     let up = S::DIM - 1;
     let p = s.particles();
     let i = p.index_of(id).expect("intruder present");
@@ -255,8 +224,8 @@ struct Seen {
 
 /// Steps `sim` until the stop watch ends the run, an instability stops it
 /// or the engine's step budget runs out, recording every step.
-fn step_loop<S: Space, L: ContactLaw<S>>(
-    sim: &mut Simulation<S, L>,
+fn step_loop<S: Space>(
+    sim: &mut dyn Engine<S>,
     set: (u32, f64, u64),
     mut watch: StopWatch,
     snapshots: Option<Snapshots<'_>>,
@@ -279,14 +248,14 @@ fn step_loop<S: Space, L: ContactLaw<S>>(
         snapshot_error: None,
     };
     let mut next_snapshot = 0usize;
-    let run = sim.run(max_steps, |s| {
+    let run = sim.run_observed(max_steps, &mut |s| {
         if let Some(snap) = snapshots
             && let Some(&when) = snap.times.get(next_snapshot)
             && s.time() >= when
         {
             let path = snap.dir.join(format!("snapshot_{next_snapshot:03}.vtk"));
             let title = format!("granimpact impact t = {:e}", s.time());
-            if let Err(e) = dem_core::snapshot::write_vtk(s, &path, &title) {
+            if let Err(e) = s.write_vtk(&path, &title) {
                 seen.snapshot_error = Some(e);
                 return ControlFlow::Break(());
             }
@@ -324,9 +293,9 @@ fn step_loop<S: Space, L: ContactLaw<S>>(
 
 /// An instability with the step beyond the stability bound of the contacts
 /// at that moment is named as such (see `crate::stability`).
-fn name_step_limit<S: Space, L: ContactLaw<S>>(
+fn name_step_limit<S: Space>(
     e: dem_core::DemError,
-    sim: &Simulation<S, L>,
+    sim: &dyn Engine<S>,
     spec: &ImpactSpec,
     dt: f64,
 ) -> dem_core::DemError {
@@ -346,11 +315,10 @@ fn name_step_limit<S: Space, L: ContactLaw<S>>(
     }
 }
 
-fn impact<S: Space, L: ContactLaw<S>>(
+fn impact<S: Space>(
     spec: &ImpactSpec,
     bed: &Bed<S>,
     owned: Owned<S>,
-    law: L,
     parallelism: Parallelism,
     snapshots: Option<Snapshots<'_>>,
 ) -> Result<ImpactRecord, ImpactError> {
@@ -362,7 +330,7 @@ fn impact<S: Space, L: ContactLaw<S>>(
         contact_time: t_c,
         dt,
         d_mean,
-    } = setup(spec, bed, owned, law, parallelism)?;
+    } = setup(spec, bed, owned, parallelism)?;
     let (d, v0, g) = (
         spec.intruder.diameter,
         spec.intruder.speed,
@@ -379,13 +347,13 @@ fn impact<S: Space, L: ContactLaw<S>>(
         weight: mass * g,
     };
     let watch = StopWatch::new(spec.stop.clone(), early_rule, cap, expected_contact);
-    let (run, seen) = step_loop(&mut sim, (id, mass, max_steps), watch, snapshots);
+    let (run, seen) = step_loop(sim.as_mut(), (id, mass, max_steps), watch, snapshots);
     let failure = match run {
         Err(e @ dem_core::DemError::Unstable { .. }) => Some(e),
         Err(e) => return Err(e.into()),
         Ok(()) => seen.energy_error,
     };
-    let failure = failure.map(|e| name_step_limit(e, &sim, spec, dt));
+    let failure = failure.map(|e| name_step_limit(e, sim.as_ref(), spec, dt));
     if let Some(e) = seen.snapshot_error {
         return Err(e.into());
     }

@@ -2,17 +2,16 @@
 //! from the contact time, the engine with the bed's springs, and the active
 //! region's first moving grains.
 
-use bed_prep::Bed;
-use contact_laws::ContactLaw;
-use dem_core::{Config, Parallelism, Particles, SavedHistory, Simulation, Space};
+use bed_prep::{Bed, BedError};
+use dem_core::{Config, Engine, Parallelism, Particles, SavedHistory, Space};
 
 use crate::error::ImpactError;
 use crate::scene::ImpactSpec;
 
 /// An impact ready to run.
-pub(crate) struct Setup<S: Space, L: ContactLaw<S>> {
+pub(crate) struct Setup<S: Space> {
     /// The engine, grains and intruder in place.
-    pub sim: Simulation<S, L>,
+    pub sim: Box<dyn Engine<S>>,
     /// The intruder's stable id.
     pub id: u32,
     /// Its mass `M`.
@@ -63,15 +62,14 @@ pub(crate) fn launch_above<S: Space>(
     S::from_fn(|k| if k == up { z } else { S::component(&centre, k) })
 }
 
-/// Sets the impact of `spec` up on `bed` under `law` (`owned`: the bed's
-/// grains and springs, lent instead of copied).
-pub(crate) fn setup<S: Space, L: ContactLaw<S>>(
+/// Sets the impact of `spec` up on `bed` under its kind table (`owned`:
+/// the bed's grains and springs, lent instead of copied).
+pub(crate) fn setup<S: Space>(
     spec: &ImpactSpec,
     bed: &Bed<S>,
     owned: Option<(Particles<S>, SavedHistory)>,
-    law: L,
     parallelism: Parallelism,
-) -> Result<Setup<S, L>, ImpactError> {
+) -> Result<Setup<S>, ImpactError> {
     let up = S::DIM - 1;
     // A bed given by value lends its grains and springs to the run instead
     // of a copy of them (one bed's memory less at the peak).
@@ -117,17 +115,23 @@ pub(crate) fn setup<S: Space, L: ContactLaw<S>>(
         .with_parallelism(parallelism);
     cfg.max_overlap_ratio = spec.max_overlap;
     // The bed starts with its settled springs (a frictional packing without
-    // them is out of force balance: `contact_laws::history`). A bed saved
-    // under a law with another history layout (e.g. a frictionless bed
-    // under a frictional scene) has none that applies: it starts from zero.
-    let empty = SavedHistory::default();
+    // them is out of force balance: `contact_laws::history`), when they fit
+    // the scene's law.
     let bed_history = saved.as_ref().unwrap_or(&bed.history);
-    let history = if bed_history.len == <L::History as contact_laws::HistoryValues>::LEN {
-        bed_history
-    } else {
-        &empty
-    };
-    let mut sim = Simulation::with_history(particles, law, bed.domain.clone(), cfg, history)?;
+    let intruder_law = spec.intruder.law.as_ref().unwrap_or(&spec.bed.law);
+    let mut sim = bed_prep::engine::scene_engine(
+        &spec.bed.law,
+        intruder_law,
+        particles,
+        bed.domain.clone(),
+        cfg,
+        bed_history,
+    )
+    .map_err(|e| match e {
+        BedError::Law(e) => ImpactError::Law(e),
+        BedError::Engine(e) => ImpactError::Engine(e),
+        e => ImpactError::Bed(e),
+    })?;
     // The springs now live in the neighbour list.
     drop(saved);
     if let Some(eps) = spec.active_region {
@@ -143,7 +147,7 @@ pub(crate) fn setup<S: Space, L: ContactLaw<S>>(
             .filter(|(x, _)| S::norm_squared(&(**x - x0)) < reach * reach)
             .map(|(_, &k)| k)
             .collect();
-        let tolerance = eps * mean_contact_force(&sim);
+        let tolerance = eps * mean_contact_force(sim.as_ref());
         sim.set_active_region(dem_core::ActiveRegion::new(tolerance)?, &moving)?;
     }
     Ok(Setup {
@@ -158,7 +162,7 @@ pub(crate) fn setup<S: Space, L: ContactLaw<S>>(
 
 /// The mean normal contact force over the bed's contacts (the active
 /// region's force scale); 0 with no contacts.
-fn mean_contact_force<S: Space, L: ContactLaw<S>>(sim: &Simulation<S, L>) -> f64 {
+fn mean_contact_force<S: Space>(sim: &dyn Engine<S>) -> f64 {
     let contacts = sim.contacts();
     let total: f64 = contacts
         .iter()

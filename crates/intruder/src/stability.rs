@@ -14,8 +14,8 @@
 //! as the law gives them ([`LawSpec::normal_stiffness`],
 //! [`LawSpec::normal_dashpot`]).
 
-use contact_laws::{ContactLaw, Kind, LawSpec, Space};
-use dem_core::{Partner, Simulation};
+use contact_laws::{Kind, LawSpec, Space};
+use dem_core::{Engine, Partner};
 
 /// The stability bounds at one instant.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -38,8 +38,8 @@ impl StepLimit {
 /// The bounds for the contacts of `sim` now, with `grains` the grain law
 /// and `intruder` the law of contacts with an intruder; `None` without
 /// contacts.
-pub fn step_limit<S: Space, L: ContactLaw<S>>(
-    sim: &Simulation<S, L>,
+pub fn step_limit<S: Space>(
+    sim: &dyn Engine<S>,
     grains: &LawSpec,
     intruder: &LawSpec,
 ) -> Option<StepLimit> {

@@ -17,7 +17,8 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
                 + bytes(&self.wall_reference)
                 + bytes(&self.new_force)
                 + bytes(&self.new_torque)
-                + bytes(&self.wake),
+                + bytes(&self.wake)
+                + self.movers.heap_bytes(),
         }
     }
 }

@@ -2,7 +2,7 @@
 
 use contact_laws::{ContactLaw, Space};
 
-use crate::active::ActiveRegion;
+use crate::active::{ActiveRegion, Movers};
 use crate::domain::{Domain, Periods};
 use crate::error::{DemError, check_positive, invalid};
 use crate::neighbor::NeighborList;
@@ -56,10 +56,10 @@ pub struct Simulation<S: Space, L: ContactLaw<S>> {
     new_torque: Vec<S::Angular>,
     times: PhaseTimes,
     /// The active region, when on (`crate::active`), its wake marks
-    /// (scratch) and the number of moving bodies.
+    /// (scratch) and the moving bodies.
     pub(crate) active: Option<ActiveRegion>,
     pub(crate) wake: Vec<u32>,
-    pub(crate) moving: usize,
+    pub(crate) movers: Movers,
 }
 
 impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
@@ -106,7 +106,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             times: PhaseTimes::default(),
             active: None,
             wake: Vec::new(),
-            moving: 0,
+            movers: Movers::default(),
         };
         sim.rebuild()?;
         before(&mut sim)?;

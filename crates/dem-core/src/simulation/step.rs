@@ -17,6 +17,7 @@ use contact_laws::{ContactLaw, Space};
 
 use super::clock::Clock;
 use super::{Drive, Simulation};
+use crate::active::Movers;
 use crate::error::{DemError, invalid};
 use crate::forces::{OverlapPeak, State, pair_pass};
 use crate::integrator::{drift_pass, kick_pass};
@@ -48,6 +49,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             // (`crate::active`); the rebuild reorders the bodies under them.
             self.new_force.fill(S::zero());
             self.new_torque.fill(S::zero_angular());
+            self.movers = Movers::from_mobility(&self.particles.mobility);
         }
         self.stale = false;
         Ok(())
@@ -89,6 +91,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
         let mut clock = Clock::start();
         let active = self.active.is_some();
         self.wake.resize(if active { p.len() } else { 0 }, 0);
+        let movers = active.then_some(&self.movers);
         macro_rules! pass {
             ($periodic:literal, $active:literal) => {
                 pair_pass::<S, L, $periodic, $active>(
@@ -97,6 +100,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
                     &mut self.new_force,
                     &mut self.new_torque,
                     &mut self.wake,
+                    movers,
                     &mut self.list,
                     &self.domain.walls,
                     self.periods,
@@ -105,7 +109,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
                 )
             };
         }
-        let peak = match (self.domain.any_periodic(), active) {
+        let (peak, marked) = match (self.domain.any_periodic(), active) {
             (true, false) => pass!(true, false),
             (false, false) => pass!(false, false),
             (true, true) => pass!(true, true),
@@ -114,6 +118,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
         clock.lap(&mut self.times.pair);
         let bad = kick_pass::<S>(
             L::TANGENTIAL,
+            movers,
             &p.mobility,
             &mut self.new_force,
             &mut self.new_torque,
@@ -128,7 +133,9 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             &self.pool,
         );
         if let Some(region) = self.active {
-            self.moving = crate::active::update::<S>(
+            crate::active::update::<S>(
+                &mut self.movers,
+                marked,
                 &mut p.mobility,
                 &mut p.disturbed,
                 &mut self.wake,
@@ -137,7 +144,6 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
                 &p.force,
                 &p.rest_force,
                 region.force_tolerance,
-                &self.pool,
             );
         }
         clock.lap(&mut self.times.kick);
@@ -209,6 +215,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
         let p = &mut self.particles;
         let max_sq = drift_pass::<S>(
             L::TANGENTIAL,
+            self.active.is_some().then_some(&self.movers),
             &p.mobility,
             &mut p.position,
             &mut p.velocity,

@@ -67,3 +67,54 @@ fn force_history_is_bitwise_identical_at_1_2_and_8_threads() {
         "digest {first:#018x} differs from the committed one {GOLDEN:#018x}"
     );
 }
+
+/// The committed digests of the active-region scenes below (2D, 3D): the
+/// active region must give the same bits however its passes are organised.
+const GOLDEN_ACTIVE: [u64; 2] = [0xad9d3138011ce344, 0xa2c0e89b19672fe9];
+
+#[test]
+fn active_region_impacts_are_bitwise_their_committed_digests() {
+    // 2D: the scene above at v0/v_b = 0.3, ε = 1e-4 (a wide wake).
+    let bed_spec = BedSpec {
+        width: 20.0,
+        ..BedSpec::paper_2d(300)
+    };
+    let mut spec = ImpactSpec::paper_fig3a(300, 0.3);
+    spec.bed = bed_spec.clone();
+    spec.intruder.diameter = 4.0;
+    spec.intruder.speed = 0.3 * spec.vb();
+    spec.active_region = Some(1e-4);
+    let bed = settle::<Dim2>(&bed_spec, Parallelism::Threads(2), |_| {}).unwrap();
+    // 3D: 800 frictional Hertzian spheres (spin, tangential springs, the
+    // floor), D = 3 d at v0/v_b = 0.1, ε = 1e-3.
+    let bed3_spec = BedSpec::paper_3d(800);
+    let mut spec3 = ImpactSpec::paper_fig3a(800, 0.1);
+    spec3.bed = bed3_spec.clone();
+    spec3.intruder.diameter = 3.0;
+    spec3.intruder.density = 4.0;
+    spec3.intruder.lateral = vec![0.5, 0.5];
+    spec3.intruder.speed = 0.1 * spec3.vb();
+    spec3.active_region = Some(1e-3);
+    let bed3 = settle::<dem_core::Dim3>(&bed3_spec, Parallelism::Threads(2), |_| {}).unwrap();
+    let mut found = [0u64; 2];
+    for threads in [1, 2] {
+        let par = Parallelism::Threads(threads);
+        let two = run_impact(&spec, &bed, par).unwrap();
+        let three = run_impact::<dem_core::Dim3>(&spec3, &bed3, par).unwrap();
+        for (k, rec) in [two, three].iter().enumerate() {
+            assert!(rec.peak.is_some() && rec.samples.len() > 100);
+            let moving = rec.moving_steps.expect("counted") as f64;
+            assert!(moving < 0.9 * (rec.bodies * rec.samples.len()) as f64);
+            let d = digest(rec);
+            if threads == 1 {
+                found[k] = d;
+            }
+            assert_eq!(d, found[k], "scene {k}, {threads} threads");
+        }
+    }
+    assert_eq!(
+        found, GOLDEN_ACTIVE,
+        "digests {:#018x} {:#018x} differ from the committed ones",
+        found[0], found[1]
+    );
+}
