@@ -13,7 +13,7 @@ use crate::domain::Domain;
 use crate::error::{DemError, invalid};
 
 /// The cell grid of one rebuild.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Grid {
     pub origin: [f64; 3],
     pub inv_width: [f64; 3],

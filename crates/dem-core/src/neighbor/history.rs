@@ -27,6 +27,18 @@ pub(super) struct OldLists<H> {
     wall_history: Vec<H>,
 }
 
+impl<H> OldLists<H> {
+    /// The old partners, by id.
+    pub fn partner_ids(&self) -> &[u32] {
+        &self.partner_ids
+    }
+
+    /// The old rows: owner `o`'s are `offsets[o]..offsets[o + 1]`.
+    pub fn offsets(&self) -> &[u32] {
+        &self.offsets
+    }
+}
+
 impl<H: Copy + Default + Send + Sync> OldLists<H> {
     /// Takes the lists out of `list` before `particles` are re-sorted.
     pub fn take<S: contact_laws::Space>(

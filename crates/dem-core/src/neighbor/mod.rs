@@ -20,6 +20,14 @@
 //! Owners whose partners reach further (large bodies) are listed apart and
 //! run last, one at a time. Each particle's force is thus summed in one fixed
 //! order whatever the thread count, with no per-pair reaction buffer.
+//!
+//! With the active region on ([`crate::active`]), a rebuild the step asks
+//! for keeps the row of every grain that is frozen and still where it was
+//! at the last rebuild, when no body in its 3^D cells has moved, all its old
+//! partners are unmoved and the grid is the last one: that row is what a
+//! search would find (the same bodies at the same places in the same
+//! cells), so it is copied, mapped to the new order, instead of searched.
+//! The bodies' order, the rows and their history are a full rebuild's.
 
 pub(crate) mod grid;
 mod history;
@@ -33,7 +41,7 @@ use crate::error::{DemError, invalid};
 use crate::particles::Particles;
 use grid::Grid;
 use history::{OldLists, carry as carry_history};
-use search::find_pairs;
+use search::{Reuse, find_pairs};
 
 /// The half neighbour list with its history, its slabs and the wall list.
 #[derive(Clone, Debug)]
@@ -58,6 +66,10 @@ pub(crate) struct NeighborList<H> {
     pub wall_history: Vec<H>,
     /// Number of rebuilds so far.
     pub rebuilds: u64,
+    /// Rows kept without a search, over all rebuilds.
+    pub kept_rows: u64,
+    /// The grid of the last rebuild (a row may be kept only on the same grid).
+    last_grid: Option<Grid>,
 }
 
 impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
@@ -73,6 +85,8 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
             wall_ids: Vec::new(),
             wall_history: Vec::new(),
             rebuilds: 0,
+            kept_rows: 0,
+            last_grid: None,
         }
     }
 
@@ -91,15 +105,21 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
     }
 
     /// Re-sorts `particles` by cell and rebuilds every list, carrying the
-    /// history of pairs that persist.
+    /// history of pairs that persist. `unmoved` (in the present order, when
+    /// given) marks bodies that have not moved since the last rebuild: on
+    /// the same grid, those whose neighbourhood has not moved either keep
+    /// their rows without a search (the rows a search would find).
     pub fn rebuild<S: Space>(
         &mut self,
         particles: &mut Particles<S>,
         domain: &Domain<S>,
         skin: f64,
+        unmoved: Option<&[bool]>,
         pool: &rayon::ThreadPool,
     ) -> Result<(), DemError> {
         let n = particles.len();
+        // Taken first: a rebuild that fails leaves no grid to keep rows on.
+        let last_grid = self.last_grid.take();
         for x in particles.position.iter_mut() {
             domain.wrap(x);
         }
@@ -135,9 +155,24 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
         }
         let grid = Grid::new::<S>(&particles.position, domain, cutoff)?;
         let binned = grid.bin::<S>(&particles.position);
-        // Keep what is needed to carry history (nothing for zero-size history).
+        let unmoved = unmoved.filter(|u| {
+            u.len() == n && last_grid.as_ref() == Some(&grid) && self.offsets.len() == n + 1
+        });
+        // In the new order, and whether each cell holds a moved body.
+        let reuse_flags = unmoved.map(|u| {
+            let now: Vec<bool> = binned.order.iter().map(|&o| u[o as usize]).collect();
+            let mut moved_cell = vec![false; grid.total()];
+            for (k, &c) in binned.sorted_cell.iter().enumerate() {
+                if !now[k] {
+                    moved_cell[c as usize] = true;
+                }
+            }
+            (now, moved_cell)
+        });
+        // Keep what is needed to carry history (nothing for zero-size
+        // history) or to keep rows.
         let carry = std::mem::size_of::<H>() > 0;
-        let old = if carry {
+        let old = if carry || reuse_flags.is_some() {
             Some(OldLists::take(self, particles, pool))
         } else {
             // Nothing to carry: the old lists go before the new are built.
@@ -147,7 +182,29 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
         };
         particles.permute(&binned.order);
         let slabs = Slabs::new(&grid, S::DIM, &binned.start, n);
-        let found = find_pairs(particles, &grid, &binned, &slabs, domain, skin, r_max, pool);
+        let reuse = match (&reuse_flags, &old) {
+            (Some((unmoved, moved_cell)), Some(old)) => Some(Reuse {
+                unmoved,
+                moved_cell,
+                order: &binned.order,
+                old_ids: old.partner_ids(),
+                old_offsets: old.offsets(),
+            }),
+            _ => None,
+        };
+        let found = find_pairs(
+            particles,
+            &grid,
+            &binned,
+            &slabs,
+            domain,
+            skin,
+            r_max,
+            reuse.as_ref(),
+            pool,
+        );
+        let found_kept = found.kept;
+        let old = old.filter(|_| carry);
         let (history, wall_history) = carry_history(old.as_ref(), &found, &particles.id, pool);
         self.offsets = found.offsets;
         self.partners = found.partners;
@@ -159,6 +216,8 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
         self.wall_ids = found.wall_ids;
         self.wall_history = wall_history;
         self.rebuilds += 1;
+        self.kept_rows += found_kept as u64;
+        self.last_grid = Some(grid);
         Ok(())
     }
 }
@@ -195,7 +254,7 @@ mod tests {
         }
         let domain = Domain::open().with_wall(Wall::<Dim3>::axis(2, 0.0, true).unwrap());
         let mut list = NeighborList::<(u32, u32)>::empty();
-        list.rebuild(&mut p, &domain, 0.3, &pool).unwrap();
+        list.rebuild(&mut p, &domain, 0.3, None, &pool).unwrap();
         // Tag every pair and wall entry with its ids.
         let tag = |list: &mut NeighborList<(u32, u32)>, p: &Particles<Dim3>| {
             for i in 0..p.len() {
@@ -214,7 +273,7 @@ mod tests {
             for x in p.position.iter_mut() {
                 *x += Vec3::new(0.2 * rnd(), 0.2 * rnd(), 0.2 * rnd());
             }
-            list.rebuild(&mut p, &domain, 0.3, &pool).unwrap();
+            list.rebuild(&mut p, &domain, 0.3, None, &pool).unwrap();
             let (mut carried, mut fresh) = (0, 0);
             for i in 0..p.len() {
                 assert!(list.offsets[i + 1] >= list.offsets[i]);
@@ -265,6 +324,45 @@ mod tests {
         }
         // Equal grains here: no owner needs to run apart.
         assert!(list.serial.is_empty());
+        // Kept rows: move a third of the bodies; a rebuild that keeps the
+        // rows of the others gives the lists a full rebuild gives.
+        let mut q = p.clone();
+        let mut fresh_list = list.clone();
+        let reference = p.position.clone();
+        let mut rnd_moves = Vec::new();
+        for k in 0..p.len() {
+            // Inside the bed: the bounding box, and so the grid, stays.
+            let x = p.position[k];
+            let inside = (2.0..11.0).contains(&x.x) && (2.0..11.0).contains(&x.y);
+            let m = k % 3 == 0 && inside;
+            let dx = if m {
+                Vec3::new(0.2 * rnd(), 0.2 * rnd(), 0.0)
+            } else {
+                Vec3::zeros()
+            };
+            rnd_moves.push(dx);
+        }
+        for (k, dx) in rnd_moves.iter().enumerate() {
+            p.position[k] += *dx;
+            q.position[k] += *dx;
+        }
+        let unmoved: Vec<bool> = (0..p.len())
+            .map(|k| p.position[k] == reference[k])
+            .collect();
+        list.rebuild(&mut p, &domain, 0.3, Some(&unmoved), &pool)
+            .unwrap();
+        fresh_list
+            .rebuild(&mut q, &domain, 0.3, None, &pool)
+            .unwrap();
+        assert!(list.kept_rows > 0, "no row kept");
+        assert_eq!(fresh_list.kept_rows, 0);
+        assert_eq!(p.id, q.id);
+        assert_eq!(list.offsets, fresh_list.offsets);
+        assert_eq!(list.partners, fresh_list.partners);
+        assert_eq!(list.history, fresh_list.history);
+        assert_eq!(list.serial, fresh_list.serial);
+        assert_eq!(list.wall_ids, fresh_list.wall_ids);
+        assert_eq!(list.wall_history, fresh_list.wall_history);
         // Particles are sorted by cell: ids map back to indices.
         for (i, &id) in p.id.iter().enumerate() {
             assert_eq!(p.index[id as usize] as usize, i);

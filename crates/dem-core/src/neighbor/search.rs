@@ -23,12 +23,30 @@ pub(super) struct Found {
     pub wall_offsets: Vec<u32>,
     pub wall_ids: Vec<u32>,
     pub serial: Vec<u32>,
+    /// Rows kept from the last rebuild instead of searched.
+    pub kept: usize,
+}
+
+/// What a rebuild may take from the last one instead of searching: a grain
+/// that has not moved since (`unmoved`, in the new order), in cells whose
+/// neighbourhood holds no moved body (`moved_cell`), with every old partner
+/// unmoved too, has exactly the partners it had (the same bodies at the
+/// same places in the same cells of the same grid): its old row, by id
+/// (`old_ids`, `old_offsets`, by old index `order[i]`), mapped to the new
+/// indices (`index`, by id) and sorted, is what the search would find.
+pub(super) struct Reuse<'a> {
+    pub unmoved: &'a [bool],
+    pub moved_cell: &'a [bool],
+    pub order: &'a [u32],
+    pub old_ids: &'a [u32],
+    pub old_offsets: &'a [u32],
 }
 
 /// Finds every owner's partners and wall candidates, in parallel over fixed
 /// chunks of owners (the result does not depend on the thread count).
 /// `particles` are sorted by cell as `binned` says; `r_max` is the largest
-/// radius.
+/// radius. With `reuse`, unmoved grains in unmoved neighbourhoods take
+/// their old rows instead of a search (the same rows, see [`Reuse`]).
 #[allow(clippy::too_many_arguments)]
 pub(super) fn find_pairs<S: Space>(
     particles: &Particles<S>,
@@ -38,6 +56,7 @@ pub(super) fn find_pairs<S: Space>(
     domain: &Domain<S>,
     skin: f64,
     r_max: f64,
+    reuse: Option<&Reuse<'_>>,
     pool: &rayon::ThreadPool,
 ) -> Found {
     let n = particles.len();
@@ -54,7 +73,7 @@ pub(super) fn find_pairs<S: Space>(
     // Positions were just wrapped into the box.
     let periods = domain.periods();
     let image = |d: S::Vector| periods.image::<S>(d);
-    type Built = (Vec<u32>, Vec<u32>, Vec<u32>, Vec<u32>, Vec<u32>);
+    type Built = (Vec<u32>, Vec<u32>, Vec<u32>, Vec<u32>, Vec<u32>, usize);
     let built: Vec<Built> = pool.install(|| {
         (0..chunks)
             .into_par_iter()
@@ -64,10 +83,13 @@ pub(super) fn find_pairs<S: Space>(
                 let mut partners = Vec::with_capacity(8 * (b - a));
                 let mut around = Vec::with_capacity(27);
                 let mut stencil_of: Option<(u32, i64)> = None;
+                // Whether no cell of the current stencil holds a moved body.
+                let mut clean = false;
                 let mut runs: Vec<(usize, usize, [i8; 3])> = Vec::with_capacity(27);
                 let mut wall_counts = Vec::with_capacity(b - a);
                 let mut wall_ids = Vec::new();
                 let mut serial = Vec::new();
+                let mut kept_rows = 0;
                 for i in a..b {
                     // Walls: candidates within r + skin of the plane.
                     let before = wall_ids.len();
@@ -101,9 +123,27 @@ pub(super) fn find_pairs<S: Space>(
                             }
                         }
                         stencil_of = Some(key);
+                        clean =
+                            reuse.is_some_and(|r| around.iter().all(|&(c, _)| !r.moved_cell[c]));
                     }
                     let (li, ri, idi) = (large[i], rad[i] + skin, ids[i]);
-                    for &(ca, cb, wrap) in &runs {
+                    let kept = match reuse {
+                        Some(r) if clean && !li && r.unmoved[i] => {
+                            let o = r.order[i] as usize;
+                            let row = &r.old_ids
+                                [r.old_offsets[o] as usize..r.old_offsets[o + 1] as usize];
+                            let all_unmoved = row
+                                .iter()
+                                .all(|&id| r.unmoved[particles.index[id as usize] as usize]);
+                            if all_unmoved {
+                                partners.extend(row.iter().map(|&id| particles.index[id as usize]));
+                            }
+                            all_unmoved
+                        }
+                        _ => false,
+                    };
+                    kept_rows += usize::from(kept);
+                    for &(ca, cb, wrap) in if kept { &[][..] } else { &runs[..] } {
                         let (ja, jb) = (start[ca] as usize, start[cb] as usize);
                         let base = partners.len();
                         partners.resize(base + (jb - ja), 0);
@@ -155,7 +195,7 @@ pub(super) fn find_pairs<S: Space>(
                         serial.push(i as u32);
                     }
                 }
-                (counts, partners, wall_counts, wall_ids, serial)
+                (counts, partners, wall_counts, wall_ids, serial, kept_rows)
             })
             .collect()
     });
@@ -169,7 +209,8 @@ pub(super) fn find_pairs<S: Space>(
     wall_offsets.push(0u32);
     let mut wall_ids = Vec::with_capacity(total(|c| c.3.len()));
     let mut serial = Vec::with_capacity(total(|c| c.4.len()));
-    for (counts, p, wcounts, w, ser) in built {
+    let kept = total(|c| c.5);
+    for (counts, p, wcounts, w, ser, _) in built {
         serial.extend_from_slice(&ser);
         for cnt in counts {
             offsets.push(offsets.last().copied().unwrap_or(0) + cnt);
@@ -186,6 +227,7 @@ pub(super) fn find_pairs<S: Space>(
         wall_offsets,
         wall_ids,
         serial,
+        kept,
     }
 }
 

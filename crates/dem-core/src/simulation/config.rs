@@ -87,6 +87,9 @@ pub struct Stats {
     pub steps: u64,
     /// Neighbour-list rebuilds (including the first).
     pub rebuilds: u64,
+    /// Owners' rows kept by a rebuild without a search, over all rebuilds
+    /// (bodies of the active region's frozen part, `crate::active`).
+    pub kept_rows: u64,
     /// Pairs in the current list.
     pub listed_pairs: usize,
     /// Largest overlap / smaller diameter in the last force evaluation.

@@ -163,6 +163,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
         Stats {
             steps: self.step,
             rebuilds: self.list.rebuilds,
+            kept_rows: self.list.kept_rows,
             listed_pairs: self.list.partners.len(),
             max_overlap_ratio: self.max_overlap_ratio,
             times: self.times,

@@ -17,27 +17,48 @@ use contact_laws::{ContactLaw, Space};
 
 use super::clock::Clock;
 use super::{Drive, Simulation};
-use crate::active::Movers;
+use crate::active::{FROZEN, Movers};
 use crate::error::{DemError, invalid};
 use crate::forces::{OverlapPeak, State, pair_pass};
 use crate::integrator::{drift_pass, kick_pass};
 
 impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
+    /// Rebuilds the list from scratch (the bodies may have been changed in
+    /// any way).
     pub(super) fn rebuild(&mut self) -> Result<(), DemError> {
+        self.timed_rebuild(false)
+    }
+
+    fn timed_rebuild(&mut self, in_step: bool) -> Result<(), DemError> {
         let mut clock = Clock::start();
-        let built = self.rebuild_list();
+        let built = self.rebuild_list(in_step);
         clock.lap(&mut self.times.neighbor);
         built
     }
 
-    fn rebuild_list(&mut self) -> Result<(), DemError> {
+    /// With `in_step` (a rebuild the step asks for: bodies moved only by
+    /// the integrator and the drive hook) and the active region on, bodies
+    /// still where they were at the last rebuild keep their rows where
+    /// nothing around them moved (`crate::neighbor`).
+    fn rebuild_list(&mut self, in_step: bool) -> Result<(), DemError> {
         if L::KINDS > 1 {
             self.check_kinds()?;
         }
+        let p = &self.particles;
+        let unmoved: Option<Vec<bool>> = (in_step
+            && self.active.is_some()
+            && self.reference.len() == p.len()
+            && p.mobility.len() == p.len())
+        .then(|| {
+            (0..p.len())
+                .map(|o| p.mobility[o] == FROZEN && p.position[o] == self.reference[o])
+                .collect()
+        });
         self.list.rebuild(
             &mut self.particles,
             &self.domain,
             self.config.skin,
+            unmoved.as_deref(),
             &self.pool,
         )?;
         self.reference.clone_from(&self.particles.position);
@@ -243,7 +264,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             dt,
         });
         if self.stale || max_sq.is_nan() || max_sq > half_skin * half_skin {
-            self.rebuild()?;
+            self.timed_rebuild(true)?;
         }
         self.step += 1;
         self.time += dt;
