@@ -85,8 +85,9 @@ pub fn run_impact_with<S: Space>(
 type Owned<S> = Option<(dem_core::Particles<S>, dem_core::SavedHistory)>;
 
 /// Runs the impact (checked scene and bed) on the concrete space, so that
-/// the engine's instances are compiled here once, not again in every crate
-/// that calls [`run_impact`] (see [`dem_core::concrete`]).
+/// the impact loop is compiled here once, not again in every crate that
+/// calls [`run_impact`] (see [`dem_core::concrete`]); the engines of the
+/// laws are compiled in bed-prep ([`bed_prep::engine::scene_engine`]).
 fn visit<S: Space>(
     spec: &ImpactSpec,
     bed: &Bed<S>,
