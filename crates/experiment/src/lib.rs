@@ -12,6 +12,7 @@
 //! | the fits, by `scaling_fit::protocol` | [`fit`] |
 //! | the exponent under alternative fit rules | [`sensitivity`] |
 //! | charts (SVG and PNG) and the report's text | [`chart`], [`report`] |
+//! | the lab's camera: a tracked trajectory's velocity and force | [`camera`] |
 //! | a study end to end: run, table, fits, figures, report | [`run_study`] |
 //!
 //! A user's study (see `studies/*.toml` in the repository for the paper's):
@@ -33,6 +34,7 @@
 //! another are never mixed in.
 
 pub mod batch;
+pub mod camera;
 pub mod chart;
 pub mod error;
 pub mod fit;

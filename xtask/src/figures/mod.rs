@@ -12,6 +12,7 @@
 //!   every figure file appears and every fit is finite.
 
 mod photoelastic;
+mod trajectory;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -80,6 +81,7 @@ fn select(studies: &mut Vec<Study>, only: &[String]) -> Result<(), String> {
         .flat_map(|s| s.figures.iter().map(|f| f.id.as_str()))
         .collect();
     known.push("fig1");
+    known.push("fig2a");
     if let Some(bad) = only.iter().find(|o| !known.contains(&o.as_str())) {
         return Err(format!(
             "unknown figure `{bad}` in --only: must be one of {}",
@@ -174,6 +176,13 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
     {
         extra.push(fig1(root, &out, opts.quick)?);
     }
+    if opts
+        .only
+        .as_ref()
+        .is_none_or(|o| o.iter().any(|x| x == "fig2a"))
+    {
+        extra.push(fig2a(root, &out, opts.quick, opts.threads)?);
+    }
     let text = assemble(
         &sections,
         &extra,
@@ -213,6 +222,31 @@ fn fig1(root: &Path, out: &Path, quick: bool) -> Result<Extra, String> {
     Ok(Extra {
         id: "fig1".into(),
         title: "Fig. 1 (ours): synthetic photoelastic frames around t_max, 2D".into(),
+        text,
+    })
+}
+
+/// Fig. 2a (ours): `v(t)` and the force from tracking against the grain
+/// force, one run per lab grain of the virtual study (not stored).
+fn fig2a(root: &Path, out: &Path, quick: bool, threads: usize) -> Result<Extra, String> {
+    let scale = if quick { Scale::Quick } else { Scale::Full };
+    let study =
+        Study::read(&root.join("studies/virtual.toml"), scale).map_err(|e| e.to_string())?;
+    let stem = out.join("fig2a");
+    let text = trajectory::make(&study, &stem, threads)?;
+    for ext in ["svg", "png"] {
+        if !stem
+            .with_extension(ext)
+            .metadata()
+            .is_ok_and(|m| m.len() > 0)
+        {
+            return Err(format!("fig2a.{ext} is missing"));
+        }
+    }
+    eprintln!("  wrote {}.svg and .png", stem.display());
+    Ok(Extra {
+        id: "fig2a".into(),
+        title: "Fig. 2a (ours): v(t) and the force from tracking against the grain force, soft, medium and hard lab grains (SI)".into(),
         text,
     })
 }
