@@ -28,7 +28,9 @@
 //! let cam = Camera::new(10_000.0, 11)?;
 //! let seen = cam.track(&time, &height)?;
 //! let force = seen.force(0.5, 9.81); // M = 0.5 kg: no grain force
-//! assert!(force.iter().all(|f| f.abs() < 1e-6));
+//! // 200 frames, the first and last 5 without a derivative (NaN).
+//! assert_eq!(force.iter().filter(|f| f.is_finite()).count(), 190);
+//! assert!(force.iter().filter(|f| f.is_finite()).all(|f| f.abs() < 1e-6));
 //! # Ok::<(), experiment::camera::CameraError>(())
 //! ```
 
@@ -84,7 +86,8 @@ pub struct Tracked {
 }
 
 impl Tracked {
-    /// The force from tracking, `M (ḧ + g)`, per frame.
+    /// The force from tracking, `M (ḧ + g)`, per frame (`NaN` where the
+    /// acceleration is).
     pub fn force(&self, mass: f64, gravity: f64) -> Vec<f64> {
         self.acceleration
             .iter()
