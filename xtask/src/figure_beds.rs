@@ -93,11 +93,6 @@ mod tests {
                 fig4cd.series[0].scenes[0].bed,
                 spec("3d20k:direct", quick).unwrap()
             );
-            let size3d = study("size3d", scale);
-            assert_eq!(
-                size3d.series[0].scenes[0].bed,
-                spec("3d100k:tiled", quick).unwrap()
-            );
             let fig4ab = study("fig4ab", scale);
             for series in &fig4ab.series {
                 let b = &series.scenes[0].bed;

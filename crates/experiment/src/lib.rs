@@ -11,6 +11,7 @@
 //! | the results table, typed, CSV and JSON | [`table`] |
 //! | the fits, by `scaling_fit::protocol` | [`fit`] |
 //! | the exponent under alternative fit rules | [`sensitivity`] |
+//! | how the exponent moves with D/d | [`trend`] |
 //! | charts (SVG and PNG) and the report's text | [`chart`], [`report`] |
 //! | the lab's camera: a tracked trajectory's velocity and force | [`camera`] |
 //! | a study end to end: run, table, fits, figures, report | [`run_study`] |
@@ -45,6 +46,7 @@ pub mod sensitivity;
 pub mod store;
 pub mod study;
 pub mod table;
+pub mod trend;
 pub mod verdict;
 mod whole;
 

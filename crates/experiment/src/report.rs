@@ -338,6 +338,15 @@ pub fn section(sec: &Section) -> String {
         if sec.study.fitted && sec.fits.len() > 1 {
             let _ = writeln!(s, "{}\n", collapse(&sec.fits));
         }
+        if sec.study.fitted
+            && sec
+                .study
+                .figures
+                .iter()
+                .any(|f| f.plot == crate::study::Plot::ExponentVsSize)
+        {
+            let _ = writeln!(s, "{}", crate::trend::size_answer(sec));
+        }
         for fig in &sec.figures {
             let _ = writeln!(
                 s,

@@ -40,7 +40,7 @@ pub struct Options {
 /// the traces and the 3D set (a long full run stopped early has the most
 /// telling studies done); files not listed run after these, by name.
 const ORDER: [&str; 9] = [
-    "fig3a", "traces", "fig4cd", "fig4ab", "fig3cd", "map3d", "boundary", "size3d", "virtual",
+    "fig3a", "traces", "fig4cd", "fig4ab", "fig3cd", "map3d", "boundary", "virtual", "size",
 ];
 
 /// Every study file of `root/studies`, in run order.

@@ -64,6 +64,9 @@ pub(super) fn plateau(c: &mut Chart, v: &View<'_>) {
             ));
         }
     }
+    if curves.iter().any(|k| k.label.ends_with(": global maximum")) {
+        c.y_label = "F / (M g): early-stage peak and global maximum".into();
+    }
     c.curves = curves;
     c.hlines
         .push((1.0, "F_max = M g (the paper's plateau)".into()));
