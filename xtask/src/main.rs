@@ -57,6 +57,10 @@ enum Task {
         /// Redraw from the runs stored under this code version.
         #[arg(long)]
         code_version: Option<String>,
+        /// Run nothing: report and draw what the store holds, naming the
+        /// runs not made yet.
+        #[arg(long)]
+        stored_only: bool,
     },
     /// The speed–accuracy trade: `figures/TRADEOFF.md` and `tradeoff.png`.
     Tradeoff {
@@ -169,6 +173,7 @@ fn main() -> ExitCode {
             out,
             threads,
             code_version,
+            stored_only,
         } => root().and_then(|r| {
             figures::run(
                 r,
@@ -178,6 +183,7 @@ fn main() -> ExitCode {
                     out,
                     threads: threads as usize,
                     code_version,
+                    stored_only,
                 },
             )
         }),

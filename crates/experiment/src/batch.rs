@@ -110,6 +110,7 @@ pub struct Batch<'a> {
     jobs: usize,
     threads: usize,
     shard: Shard,
+    run_missing: bool,
     bed_progress: Option<&'a (dyn Fn(&bed_prep::Progress) + Sync)>,
 }
 
@@ -124,6 +125,7 @@ impl<'a> Batch<'a> {
             jobs: 1,
             threads: Parallelism::default().threads(),
             shard: Shard::default(),
+            run_missing: true,
             bed_progress: None,
         }
     }
@@ -149,6 +151,13 @@ impl<'a> Batch<'a> {
     /// Only this shard's scenes are run.
     pub fn with_shard(mut self, shard: Shard) -> Self {
         self.shard = shard;
+        self
+    }
+
+    /// `false`: nothing is run, only what the store holds is read back (the
+    /// rest is skipped), e.g. to report a study while its runs go on.
+    pub fn with_run_missing(mut self, run: bool) -> Self {
+        self.run_missing = run;
         self
     }
 
@@ -184,7 +193,7 @@ impl<'a> Batch<'a> {
         let mut out: Vec<Option<Outcome>> = scenes.iter().map(|s| self.stored(s, traces)).collect();
         let own = self.version == crate::CODE_VERSION;
         let todo: Vec<usize> = (0..scenes.len())
-            .filter(|&i| out[i].is_none() && own && self.shard.owns(i))
+            .filter(|&i| out[i].is_none() && own && self.run_missing && self.shard.owns(i))
             .collect();
         // Each missing bed first, once, on every thread (jobs sharing a bed
         // would otherwise each make it); a bed that cannot be made fails

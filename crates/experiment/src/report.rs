@@ -299,8 +299,26 @@ fn failures(sections: &[Section]) -> String {
                 })
         })
         .collect();
+    let skipped: Vec<String> = sections
+        .iter()
+        .filter_map(|sec| {
+            let n = sec.results.iter().flatten().filter(|o| o.skipped).count();
+            (n > 0).then(|| format!("{n} of {}", sec.study.name))
+        })
+        .collect();
+    if !skipped.is_empty() {
+        let _ = writeln!(
+            s,
+            "- Not made yet, and left out of every fit and figure (not in the store when this report was written): {} runs.",
+            skipped.join(", ")
+        );
+    }
     if failures.is_empty() {
-        let _ = writeln!(s, "- Every run completed.");
+        let _ = writeln!(
+            s,
+            "- Every run {}completed.",
+            if skipped.is_empty() { "" } else { "made " }
+        );
     } else {
         let _ = writeln!(s, "- {} run(s) failed and are left out:", failures.len());
         for f in &failures {
@@ -387,14 +405,18 @@ pub fn section(sec: &Section) -> String {
                         );
                     }
                     None => {
+                        let what = match (&d.failure, d.skipped) {
+                            (Some(f), _) => format!("failed: {f}"),
+                            (None, true) => "not made yet".to_string(),
+                            (None, false) => "no result".to_string(),
+                        };
                         let _ = writeln!(
                             s,
-                            "| {} | {:.3e} | {:?} | `{}` | failed: {} | | | | | | | | |",
+                            "| {} | {:.3e} | {:?} | `{}` | {what} | | | | | | | | |",
                             series.label,
                             sc.intruder.speed / sc.vb(),
                             sc.intruder.lateral,
                             crate::run::scene_hash(sc),
-                            d.failure.as_deref().unwrap_or("?")
                         );
                     }
                 }

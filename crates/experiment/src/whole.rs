@@ -31,6 +31,8 @@ pub struct Options {
     pub cache: BedCache,
     /// Runs of this code version (default: this build's).
     pub version: Option<String>,
+    /// Run what the store lacks (default); `false` reads back only.
+    pub run_missing: bool,
 }
 
 impl Default for Options {
@@ -41,6 +43,7 @@ impl Default for Options {
             shard: Shard::default(),
             cache: BedCache::default_location(),
             version: None,
+            run_missing: true,
         }
     }
 }
@@ -105,6 +108,7 @@ pub fn run_study_with_beds(
         .with_jobs(opts.jobs)
         .with_threads(opts.threads)
         .with_shard(opts.shard)
+        .with_run_missing(opts.run_missing)
         .with_cache(opts.cache.clone());
     if let Some(v) = &opts.version {
         batch = batch.with_version(v.clone());

@@ -34,6 +34,9 @@ pub struct Options {
     pub threads: usize,
     /// Redraw from the runs stored under this code version.
     pub code_version: Option<String>,
+    /// Run nothing (no run, no bed, no Fig. 1 or 2a): report what the store
+    /// holds.
+    pub stored_only: bool,
 }
 
 /// The studies in the order they run: the paper's main figure first, then
@@ -136,6 +139,7 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
         jobs: 1,
         threads: opts.threads,
         version: Some(version.clone()),
+        run_missing: !opts.stored_only,
         ..RunOptions::default()
     };
     let mut sections = Vec::new();
@@ -169,19 +173,16 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
         sections.push(done.section());
     }
     let mut extra = Vec::new();
-    if opts
-        .only
-        .as_ref()
-        .is_none_or(|o| o.iter().any(|x| x == "fig1"))
-    {
-        extra.push(fig1(root, &out, opts.quick)?);
+    let wanted = |id: &str| opts.only.as_ref().is_none_or(|o| o.iter().any(|x| x == id));
+    if wanted("fig1") {
+        extra.extend(made_or_kept(&out, "fig1", opts.stored_only, || {
+            fig1(root, &out, opts.quick)
+        })?);
     }
-    if opts
-        .only
-        .as_ref()
-        .is_none_or(|o| o.iter().any(|x| x == "fig2a"))
-    {
-        extra.push(fig2a(root, &out, opts.quick, opts.threads)?);
+    if wanted("fig2a") {
+        extra.extend(made_or_kept(&out, "fig2a", opts.stored_only, || {
+            fig2a(root, &out, opts.quick, opts.threads)
+        })?);
     }
     let text = assemble(
         &sections,
@@ -198,6 +199,35 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
     } else {
         Err(problems.join("; "))
     }
+}
+
+/// A figure outside the studies, `id`: made now (its text kept beside it
+/// as `<id>.json`), or with `stored_only` the one made before, read back
+/// (`None` if there is none).
+fn made_or_kept(
+    out: &Path,
+    id: &str,
+    stored_only: bool,
+    make: impl FnOnce() -> Result<Extra, String>,
+) -> Result<Option<Extra>, String> {
+    let kept = out.join(format!("{id}.json"));
+    if stored_only {
+        let read = std::fs::read_to_string(&kept)
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
+        let field = |v: &serde_json::Value, k: &str| v[k].as_str().map(str::to_string);
+        return Ok(read.and_then(|v| {
+            Some(Extra {
+                id: id.to_string(),
+                title: field(&v, "title")?,
+                text: field(&v, "text")?,
+            })
+        }));
+    }
+    let e = make()?;
+    let json = serde_json::json!({ "title": e.title, "text": e.text });
+    bed_prep::file::write_atomic(&kept, json.to_string().as_bytes()).map_err(|e| e.to_string())?;
+    Ok(Some(e))
 }
 
 /// Fig. 1: synthetic photoelastic frames (two short runs, not stored) of
