@@ -22,11 +22,13 @@ pub(super) const DATA: [RGBColor; 8] = [
 ];
 
 /// The reference colours (slopes, lines, marks).
-pub(super) const REFERENCE: [RGBColor; 4] = [
+pub(super) const REFERENCE: [RGBColor; 6] = [
     RGBColor(0, 0, 0),
     RGBColor(200, 0, 0),
     RGBColor(120, 120, 120),
     RGBColor(150, 0, 150),
+    RGBColor(0, 120, 120),
+    RGBColor(130, 80, 10),
 ];
 
 /// How a curve looks: its colour and marker (see [`marker`]), from its own
