@@ -9,7 +9,6 @@
 //! chosen before any run was looked at (the paper does not give its own).
 
 use std::path::Path;
-use std::time::Instant;
 
 use bed_prep::BedCache;
 use dem_core::Parallelism;
@@ -55,9 +54,8 @@ pub fn make(study: &Study, stem: &Path, threads: usize) -> Result<String, String
         let Some(spec) = scene_of(study, kind) else {
             continue;
         };
-        let started = Instant::now();
         let rec = run_scene(&spec, &cache, par, |_| {}).map_err(|e| format!("{kind}: {e}"))?;
-        let seconds = started.elapsed().as_secs_f64();
+        let seconds = rec.wall_seconds;
         let peak = rec
             .peak
             .ok_or_else(|| format!("{kind}: the intruder never touched the bed"))?;
@@ -181,7 +179,7 @@ pub fn make(study: &Study, stem: &Path, threads: usize) -> Result<String, String
     let charts: Vec<Chart> = top.into_iter().chain(bottom).collect();
     draw_grid(&charts, columns, stem).map_err(|e| e.to_string())?;
     Ok(format!(
-        "One run per grain type (the middle bronze intruder, speed and lateral position of the virtual study's series; bed as in `studies/virtual.toml`), tracked by a camera at the paper's frame rate with an {WINDOW}-frame quadratic Savitzky–Golay filter (`experiment::camera`: exact for a constant force, a component at the Nyquist frequency attenuated 212×). `F_max` is the engine's early-stage peak of the grain force; the tracked peak is the largest `M (ḧ + g)` after contact.\n\n| grains | v_b (m/s) | D (cm) | v0 (m/s) | v0/v_b | F_max (N) | tracked peak (N) | F_max / tracked | t_max (ms) | steps | wall (s) |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n{}",
+        "One run per grain type (the middle bronze intruder, speed and lateral position of the virtual study's series; bed as in `studies/virtual.toml`), tracked by a camera at the paper's frame rate with an {WINDOW}-frame quadratic Savitzky–Golay filter (`experiment::camera`: exact for a constant force, a component at the Nyquist frequency attenuated 212×). `F_max` is the engine's early-stage peak of the grain force; the tracked peak is the largest `M (ḧ + g)` after contact.\n\n| grains | v_b (m/s) | D (cm) | v0 (m/s) | v0/v_b | F_max (N) | tracked peak (N) | F_max / tracked | t_max (ms) | steps | wall (s) |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n{}\n\nWall: the impact's own, on {threads} thread(s), the bed's making not included.\n",
         rows.join("\n")
     ))
 }
