@@ -4,9 +4,9 @@
 //! charts and the report's text), and `figures/REPORT.md` assembled from
 //! them.
 //!
-//! - Finished runs are kept in `$GRANIMPACT_CACHE/../figure-runs/` (or
-//!   `<out>/runs` with `--quick`), keyed by scene hash and code version,
-//!   so a second call redoes only what is missing.
+//! - Finished runs are kept in `<out>/runs/` (`figures/runs/`, committed),
+//!   keyed by scene hash and code version, so a second call redoes only
+//!   what is missing and `--stored-only` redraws from them alone.
 //! - `--quick` runs each study's `[quick]` variant (400 disks, 1,500
 //!   spheres, few speeds) in a few minutes: what CI runs, checking that
 //!   every figure file appears and every fit is finite.
@@ -67,14 +67,12 @@ pub fn studies(root: &Path, scale: Scale) -> Result<Vec<Study>, String> {
         .collect()
 }
 
-/// Where finished runs are kept: `<out>/runs` at quick scale, else
-/// `figure-runs/` beside the bed cache (shared by `figures` and `tradeoff`).
-pub fn run_store(out: &Path, quick: bool) -> RunStore {
-    let beds = bed_prep::BedCache::default_location();
-    match beds.dir().parent() {
-        Some(p) if !quick => RunStore::new(p.join("figure-runs")),
-        _ => RunStore::new(out.join("runs")),
-    }
+/// Where finished runs are kept: `<out>/runs` (for the full set
+/// `figures/runs/<code version>/`, committed with the figures, so that the
+/// report can be redrawn, checked or extended without running anything
+/// again; shared by `figures` and `tradeoff`).
+pub fn run_store(out: &Path, _quick: bool) -> RunStore {
+    RunStore::new(out.join("runs"))
 }
 
 /// Keeps only the studies and figures `--only` names.
