@@ -107,7 +107,7 @@ impl Camera {
                 range: "finite and > 0",
             });
         }
-        if window < 5 || window % 2 == 0 {
+        if window < 5 || window.is_multiple_of(2) {
             return Err(CameraError::Parameter {
                 field: "window",
                 value: window as f64,

@@ -18,6 +18,7 @@ fn two_shards_at_once_then_a_final_call_give_the_unsharded_table() {
         shard,
         cache: cache.clone(),
         version: None,
+        run_missing: true,
     };
     // One call, no shards.
     let whole = RunStore::new(dir.join("whole"));
@@ -55,5 +56,17 @@ fn two_shards_at_once_then_a_final_call_give_the_unsharded_table() {
         serde_json::to_string(&last.fits).unwrap(),
         serde_json::to_string(&one.fits).unwrap()
     );
+    // Read back only: the full store gives the same table, an empty one
+    // runs nothing and leaves every run missing.
+    let read_only = Options {
+        run_missing: false,
+        ..opts(Shard::default())
+    };
+    let kept = run_study(&study, &shared, &read_only, |_| panic!("nothing runs")).unwrap();
+    assert_eq!(strip(&kept.rows), strip(&one.rows));
+    let empty = RunStore::new(dir.join("empty"));
+    let none = run_study(&study, &empty, &read_only, |_| panic!("nothing runs")).unwrap();
+    assert_eq!(none.missing(), study.len());
+    assert!(none.rows.is_empty());
     let _ = std::fs::remove_dir_all(&dir);
 }
