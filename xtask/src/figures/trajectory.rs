@@ -71,19 +71,14 @@ pub fn make(study: &Study, stem: &Path, threads: usize) -> Result<String, String
         let ms = |t: f64| 1e3 * (t - peak.t0);
         let shown = |k: usize| seen.time[k] >= peak.t0 - 2.0 * cam.interval();
         let frames: Vec<usize> = (0..seen.time.len()).filter(|&k| shown(k)).collect();
-        let title = format!(
-            "{kind} grains (v_b = {:.0} m/s), D = {:.1} cm, v0 = {:.2} m/s",
-            rec.vb,
-            100.0 * spec.intruder.diameter,
-            spec.intruder.speed
-        );
+        let title = format!("{kind} (v_b = {:.0} m/s): speed", rec.vb);
         top.push(Chart {
             title: title.clone(),
             x_label: "t − t_contact (ms)".into(),
             y_label: "downward speed v (m/s)".into(),
             curves: vec![
                 Curve {
-                    label: "engine (every step)".into(),
+                    label: "engine".into(),
                     points: rec
                         .samples
                         .iter()
@@ -95,7 +90,7 @@ pub fn make(study: &Study, stem: &Path, threads: usize) -> Result<String, String
                     ..Curve::default()
                 },
                 Curve {
-                    label: format!("camera, {rate:.0} frames/s, {WINDOW}-frame filter"),
+                    label: format!("camera, {:.0}k fps", rate / 1e3),
                     points: frames
                         .iter()
                         .filter(|&&k| seen.velocity[k].is_finite())
@@ -122,7 +117,7 @@ pub fn make(study: &Study, stem: &Path, threads: usize) -> Result<String, String
             y_label: "force (N)".into(),
             curves: vec![
                 Curve {
-                    label: "grain force at each frame (photoelastic counterpart)".into(),
+                    label: "grain force".into(),
                     points: frames
                         .iter()
                         .map(|&k| (ms(seen.time[k]), grain[k]))
@@ -132,7 +127,7 @@ pub fn make(study: &Study, stem: &Path, threads: usize) -> Result<String, String
                     ..Curve::default()
                 },
                 Curve {
-                    label: "from tracking, M (ḧ + g)".into(),
+                    label: "tracking".into(),
                     points: frames
                         .iter()
                         .filter(|&&k| tracked[k].is_finite())
@@ -146,12 +141,12 @@ pub fn make(study: &Study, stem: &Path, threads: usize) -> Result<String, String
             marks: vec![
                 Mark {
                     at: (ms(peak.t0 + peak.t_max_raw), peak.f_max_raw),
-                    label: "F_max, t_max (early-stage peak, engine)".into(),
+                    label: "F_max (engine)".into(),
                     filled: false,
                 },
                 Mark {
                     at: (ms(tracked_peak.0), tracked_peak.1),
-                    label: "peak from tracking".into(),
+                    label: "tracked peak".into(),
                     filled: true,
                 },
             ],
@@ -179,7 +174,7 @@ pub fn make(study: &Study, stem: &Path, threads: usize) -> Result<String, String
     let charts: Vec<Chart> = top.into_iter().chain(bottom).collect();
     draw_grid(&charts, columns, stem).map_err(|e| e.to_string())?;
     Ok(format!(
-        "One run per grain type (the middle bronze intruder, speed and lateral position of the virtual study's series; bed as in `studies/virtual.toml`), tracked by a camera at the paper's frame rate with an {WINDOW}-frame quadratic Savitzky–Golay filter (`experiment::camera`: exact for a constant force, a component at the Nyquist frequency attenuated 212×). `F_max` is the engine's early-stage peak of the grain force; the tracked peak is the largest `M (ḧ + g)` after contact.\n\n| grains | v_b (m/s) | D (cm) | v0 (m/s) | v0/v_b | F_max (N) | tracked peak (N) | F_max / tracked | t_max (ms) | steps | wall (s) |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n{}\n\nWall: the impact's own, on {threads} thread(s), the bed's making not included.\n",
+        "One run per grain type (the middle bronze intruder, D = 12.7 cm at full scale, at the middle speed and lateral position of the virtual study's series; bed as in `studies/virtual.toml`). Top: the intruder's downward speed, from the engine at every step and from the camera. Bottom: *grain force*, the engine's sum of contact forces on the intruder read at each frame (the counterpart of the calibrated photoelastic signal), and *tracking*, `M (ḧ + g)` from the camera's heights; the intruder was tracked by a camera at the paper's frame rate with an {WINDOW}-frame quadratic Savitzky–Golay filter (`experiment::camera`: exact for a constant force, a component at the Nyquist frequency attenuated 212×). `F_max` is the engine's early-stage peak of the grain force; the tracked peak is the largest `M (ḧ + g)` after contact.\n\n| grains | v_b (m/s) | D (cm) | v0 (m/s) | v0/v_b | F_max (N) | tracked peak (N) | F_max / tracked | t_max (ms) | steps | wall (s) |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n{}\n\nWall: the impact's own, on {threads} thread(s), the bed's making not included.\n",
         rows.join("\n")
     ))
 }
