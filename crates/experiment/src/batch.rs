@@ -227,7 +227,12 @@ impl<'a> Batch<'a> {
                         let k = next.fetch_add(1, Ordering::SeqCst);
                         let Some(&i) = todo.get(k) else { break };
                         let t = Instant::now();
-                        let outcome = self.run_one(&scenes[i], None, traces, threads);
+                        // Another process on the same store (an unsharded
+                        // call beside this one) may have made it since.
+                        let outcome = match self.stored(&scenes[i], traces) {
+                            Some(o) => o,
+                            None => self.run_one(&scenes[i], None, traces, threads),
+                        };
                         let p = Progress {
                             done: done.fetch_add(1, Ordering::SeqCst) + 1,
                             total: todo.len(),
