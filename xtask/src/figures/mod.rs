@@ -142,6 +142,7 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
     };
     let mut sections = Vec::new();
     let mut problems = Vec::new();
+    let mut unmade: Vec<(String, usize)> = Vec::new();
     for study in &studies {
         let name = study.name.clone();
         let done = experiment::run_study(study, &store, &run_opts, |p| {
@@ -162,6 +163,12 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
             );
         })
         .map_err(|e| e.to_string())?;
+        if done.rows.is_empty() && done.missing() > 0 {
+            // Nothing of it is stored yet (`--stored-only`): no empty
+            // charts, and the report names it.
+            unmade.push((study.name.clone(), done.missing()));
+            continue;
+        }
         for f in experiment::draw_figures(&done, &out).map_err(|e| e.to_string())? {
             if !f.metadata().is_ok_and(|m| m.len() > 0) {
                 problems.push(format!("{} is missing", f.display()));
@@ -182,13 +189,24 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
             fig2a(root, &out, opts.quick, opts.threads)
         })?);
     }
-    let text = assemble(
+    let mut text = assemble(
         &sections,
         &extra,
         &version,
         opts.quick,
         started.elapsed().as_secs_f64(),
     );
+    if !unmade.is_empty() {
+        let list: Vec<String> = unmade
+            .iter()
+            .map(|(n, k)| format!("`studies/{n}.toml` ({k} runs)"))
+            .collect();
+        let note = format!(
+            "\n## Not made yet under this engine\n\nNo run of these studies is in the store yet, so they are neither drawn nor counted above: {}. `cargo xtask figures` makes them (and anything else missing); the report is then written again.\n",
+            list.join(", ")
+        );
+        text.push_str(&note);
+    }
     bed_prep::file::write_atomic(&out.join("REPORT.md"), text.as_bytes())
         .map_err(|e| e.to_string())?;
     eprintln!("wrote {}", out.join("REPORT.md").display());
