@@ -250,6 +250,15 @@ impl<'a> Batch<'a> {
         for (i, o) in results.into_inner().expect("no job panics") {
             out[i] = Some(o);
         }
+        if !self.run_missing {
+            // Read back only: a run that was made and failed (kept as
+            // `<hash>.incomplete.json`) is reported as that failure.
+            for (i, o) in out.iter_mut().enumerate() {
+                if o.is_none() {
+                    *o = self.stored_failure(&scenes[i]);
+                }
+            }
+        }
         out.into_iter()
             .map(|o| {
                 o.unwrap_or(Outcome {
@@ -276,6 +285,26 @@ impl<'a> Batch<'a> {
             summary: Some(summary),
             trace,
             failure: None,
+            reused: true,
+            skipped: false,
+        })
+    }
+
+    /// The kept partial summary of a run of `spec` that failed, as its
+    /// outcome (the failure is the summary's `incomplete` diagnostic).
+    fn stored_failure(&self, spec: &ImpactSpec) -> Option<Outcome> {
+        let path = self.store.version_dir(&self.version).join(format!(
+            "{}.incomplete.json",
+            crate::run::scene_hash(spec)
+        ));
+        let s: RunSummary = serde_json::from_slice(&std::fs::read(path).ok()?).ok()?;
+        (&s.scene == spec && s.code_version == self.version).then(|| Outcome {
+            failure: Some(format!(
+                "unstable: {}",
+                s.incomplete.clone().unwrap_or_default()
+            )),
+            summary: Some(s),
+            trace: None,
             reused: true,
             skipped: false,
         })
