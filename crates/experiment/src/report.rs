@@ -22,6 +22,22 @@ pub struct Section {
     pub figures: Vec<Figure>,
 }
 
+impl Section {
+    /// The results-table rows of its finished runs, labelled by series.
+    pub fn rows(&self) -> Vec<crate::table::Row> {
+        self.study
+            .series
+            .iter()
+            .zip(&self.results)
+            .flat_map(|(series, done)| {
+                done.iter()
+                    .filter_map(|o| o.finished())
+                    .map(|r| crate::table::Row::of(&series.label, r))
+            })
+            .collect()
+    }
+}
+
 fn ci(f: &PowerLawFit) -> String {
     format!(
         "{:.3} ± {:.3} [{:.3}, {:.3}]",
@@ -108,17 +124,7 @@ pub fn sensitivity(sections: &[Section]) -> String {
         None => "no fit".into(),
     };
     for sec in sections.iter().filter(|x| x.study.fitted) {
-        let rows: Vec<crate::table::Row> = sec
-            .study
-            .series
-            .iter()
-            .zip(&sec.results)
-            .flat_map(|(series, done)| {
-                done.iter()
-                    .filter_map(|o| o.finished())
-                    .map(|r| crate::table::Row::of(&series.label, r))
-            })
-            .collect();
+        let rows = sec.rows();
         for series in &sec.study.series {
             let x = series_sensitivity(&rows, &series.label, &sec.study.rules);
             let local = x

@@ -156,17 +156,7 @@ fn size_of(s: &intruder::ImpactSpec) -> f64 {
 /// The D/d answer of a study (see the module's rules): each family under
 /// the primary fit and the local exponent, then the α dependence per size.
 pub fn size_answer(sec: &Section) -> String {
-    let rows: Vec<crate::table::Row> = sec
-        .study
-        .series
-        .iter()
-        .zip(&sec.results)
-        .flat_map(|(series, done)| {
-            done.iter()
-                .filter_map(|o| o.finished())
-                .map(|r| crate::table::Row::of(&series.label, r))
-        })
-        .collect();
+    let rows = sec.rows();
     // Per family: (label, primary points, local points).
     type Family = (String, Vec<Point>, Vec<Point>);
     let mut families: Vec<Family> = Vec::new();
