@@ -224,8 +224,18 @@ where
     let ylo_hi = y_range;
     let (w, _) = root.dim_in_pixel();
     let (plot, side) = root.split_horizontally((w as f64 * 0.70) as u32);
+    // A long title shrinks until it fits over the plot (centred, it would
+    // otherwise be cut at both ends).
+    let plot_w = plot.dim_in_pixel().0;
+    let title_size = (12..=19)
+        .rev()
+        .find(|&s| {
+            plot.estimate_text_size(&c.title, &("sans-serif", s).into_text_style(&plot))
+                .is_ok_and(|(tw, _)| tw + 8 <= plot_w)
+        })
+        .unwrap_or(12);
     let mut chart = ChartBuilder::on(&plot)
-        .caption(&c.title, ("sans-serif", 19))
+        .caption(&c.title, ("sans-serif", title_size))
         .margin(12)
         .x_label_area_size(52)
         .y_label_area_size(80)
