@@ -39,7 +39,16 @@ fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
         let pad = ((b - a) * 0.06).max(0.1);
         (10f64.powf(a - pad), 10f64.powf(b + pad))
     } else {
-        let pad = ((hi - lo) * 0.06).max(1e-12 * hi.abs().max(1.0));
+        // One value (or all equal): half its size either side, so that the
+        // ticks are distinct numbers (a pad of rounding size labelled every
+        // tick of a one-width boundary chart "16.2857").
+        let scale = hi.abs().max(lo.abs()).max(1.0);
+        let span = hi - lo;
+        let pad = if span > 1e-9 * scale {
+            span * 0.06
+        } else {
+            0.5 * scale
+        };
         (lo - pad, hi + pad)
     }
 }
@@ -227,5 +236,8 @@ mod tests {
         // Non-positive values are left out on a log axis.
         let (a, _) = range([-1.0, 0.0, 2.0, 4.0].into_iter(), true);
         assert!(a > 1.0 && a < 2.0);
+        // One value on a linear axis: a range a tick labeller can tell apart.
+        let (a, b) = range([5.0, 5.0].into_iter(), false);
+        assert!(a <= 2.5 && b >= 7.5, "{a} … {b}");
     }
 }
