@@ -211,8 +211,9 @@ pub(super) fn force_vs_density(c: &mut Chart, v: &View<'_>) {
     ));
 }
 
-/// `F_max/unit` at the speed nearest `v0/v_b = 0.1` (in log) against D/d,
-/// one curve per label prefix (up to the first comma), every run shown.
+/// `F_max/unit` at the speed nearest `v0/v_b = 0.1` (in log, within a
+/// factor 2) against D/d, one curve per label prefix (up to the first
+/// comma), every run shown.
 pub(super) fn force_vs_size(c: &mut Chart, v: &View<'_>) {
     let View {
         study,
@@ -221,7 +222,7 @@ pub(super) fn force_vs_size(c: &mut Chart, v: &View<'_>) {
         ..
     } = *v;
     c.x_label = "D/d (intruder over smallest grain diameter)".into();
-    c.y_label = format!("{force_label} at v0/v_b nearest 0.1");
+    c.y_label = format!("{force_label} at v0/v_b nearest 0.1 (×/÷ 2)");
     c.log_x = true;
     c.log_y = true;
     // Per label prefix: (D/d, mean, sd) points and every run's (D/d, F).
@@ -233,9 +234,12 @@ pub(super) fn force_vs_size(c: &mut Chart, v: &View<'_>) {
             .filter_map(|d| d.summary.as_ref().filter(|_| d.failure.is_none()))
             .collect();
         let distance = |s: f64| (s / 0.1).ln().abs();
+        // A series with no run within a factor 2 of 0.1 (say only its
+        // plateau speeds made yet) has no point here.
         let Some(at) = ok
             .iter()
             .map(|s| s.speed_ratio)
+            .filter(|&s| distance(s) <= 2f64.ln() * (1.0 + 1e-9))
             .min_by(|a, b| distance(*a).total_cmp(&distance(*b)))
         else {
             continue;
