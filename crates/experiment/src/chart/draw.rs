@@ -42,7 +42,8 @@ fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
         // One value (or all equal): half its size either side, so that the
         // ticks are distinct numbers (a pad of rounding size labelled every
         // tick of a one-width boundary chart "16.2857").
-        let scale = hi.abs().max(lo.abs()).max(1.0);
+        let size = hi.abs().max(lo.abs());
+        let scale = if size > 0.0 { size } else { 1.0 };
         let span = hi - lo;
         let pad = if span > 1e-9 * scale {
             span * 0.06
@@ -239,5 +240,8 @@ mod tests {
         // One value on a linear axis: a range a tick labeller can tell apart.
         let (a, b) = range([5.0, 5.0].into_iter(), false);
         assert!(a <= 2.5 && b >= 7.5, "{a} … {b}");
+        // … of its own size, not of 1: a small positive value stays positive.
+        let (a, b) = range([0.03, 0.03].into_iter(), false);
+        assert!(a > 0.0 && a <= 0.015 && b >= 0.045, "{a} … {b}");
     }
 }
