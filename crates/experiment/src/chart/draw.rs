@@ -40,8 +40,8 @@ fn range(values: impl Iterator<Item = f64>, log: bool) -> (f64, f64) {
         (10f64.powf(a - pad), 10f64.powf(b + pad))
     } else {
         // One value (or all equal): half its size either side, so that the
-        // ticks are distinct numbers (a pad of rounding size labelled every
-        // tick of a one-width boundary chart "16.2857").
+        // ticks are distinct numbers; a pad of rounding size would label
+        // every tick with the same value.
         let size = hi.abs().max(lo.abs());
         let scale = if size > 0.0 { size } else { 1.0 };
         let span = hi - lo;
