@@ -360,7 +360,7 @@ pub fn section(sec: &Section) -> String {
             );
         }
         if sec.study.fitted && sec.fits.len() > 1 {
-            let _ = writeln!(s, "{}\n", collapse(&sec.fits));
+            let _ = writeln!(s, "{}\n", collapse(&sec.fits, force_unit(&sec.study)));
         }
         if sec.study.fitted
             && sec
@@ -433,9 +433,26 @@ pub fn section(sec: &Section) -> String {
     s
 }
 
-/// The collapse score of the series' off-plateau means
+/// The force unit of a study's series: `F_max/(K D)` in 2D,
+/// `F_max/(E* D²)` in 3D, both named when it has both.
+fn force_unit(study: &crate::study::Study) -> &'static str {
+    let dims = |d: u8| {
+        study
+            .series
+            .iter()
+            .filter_map(|s| s.scenes.first())
+            .any(|sc| sc.bed.dimension == d)
+    };
+    match (dims(2), dims(3)) {
+        (true, true) => "F_max/(K D) (2D) and F_max/(E* D²) (3D)",
+        (false, true) => "F_max/(E* D²)",
+        _ => "F_max/(K D)",
+    }
+}
+
+/// The collapse score of the series' off-plateau means in `unit`
 /// (`scaling_fit::collapse_score`: RMS of `log10 F̂` about one power law).
-fn collapse(fits: &[SeriesFit]) -> String {
+fn collapse(fits: &[SeriesFit], unit: &str) -> String {
     let series: Vec<(Vec<f64>, Vec<f64>)> = fits
         .iter()
         .map(|f| {
@@ -459,7 +476,7 @@ fn collapse(fits: &[SeriesFit]) -> String {
                 .map(|(f, e)| format!("{} {e:.3}", f.series))
                 .collect();
             format!(
-                "**Collapse** of F_max/(K D) against v0/v_b (points off the plateau, ≤ v_b): RMS of log10 F̂ about one power law fitted to all of them = {all:.3} decades ({:.0} %); per series: {}.",
+                "**Collapse** of {unit} against v0/v_b (points off the plateau, ≤ v_b): RMS of log10 F̂ about one power law fitted to all of them = {all:.3} decades ({:.0} %); per series: {}.",
                 (10f64.powf(all) - 1.0) * 100.0,
                 parts.join(", ")
             )

@@ -201,6 +201,7 @@ pub fn write_study(done: &Done, out: &Path) -> Result<Vec<PathBuf>, Error> {
 
 /// Draws every figure of the study into `out`; returns the files.
 pub fn draw_figures(done: &Done, out: &Path) -> Result<Vec<PathBuf>, Error> {
+    chart::start_styles(done.study.series.iter().map(|s| s.label.as_str()));
     let mut written = Vec::new();
     for figure in &done.study.figures {
         let stem = out.join(&figure.id);

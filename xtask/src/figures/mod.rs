@@ -143,9 +143,10 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
     let mut sections = Vec::new();
     let mut problems = Vec::new();
     let mut unmade: Vec<(String, usize)> = Vec::new();
+    let mut unmade_series: Vec<(String, String, usize)> = Vec::new();
     for study in &studies {
         let name = study.name.clone();
-        let done = experiment::run_study(study, &store, &run_opts, |p| {
+        let progress = |p: &experiment::Progress<'_>| {
             let v = p.scene.intruder.speed / p.scene.vb();
             let what = match (&p.outcome.failure, p.outcome.finished()) {
                 (Some(f), _) => format!("FAILED ({f})"),
@@ -161,8 +162,29 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
                 p.seconds,
                 started.elapsed().as_secs_f64()
             );
-        })
-        .map_err(|e| e.to_string())?;
+        };
+        let mut done =
+            experiment::run_study(study, &store, &run_opts, progress).map_err(|e| e.to_string())?;
+        // A series none of whose runs is stored yet (`--stored-only`) is
+        // left out of the tables and charts, and the report names it.
+        let empty: Vec<usize> = (0..done.results.len())
+            .filter(|&k| {
+                let outcomes = &done.results[k];
+                !outcomes.is_empty() && outcomes.iter().all(|o| o.skipped)
+            })
+            .collect();
+        if !empty.is_empty() && empty.len() < done.results.len() {
+            let mut kept = study.clone();
+            for &k in empty.iter() {
+                let label = study.series[k].label.clone();
+                unmade_series.push((name.clone(), label, done.results[k].len()));
+            }
+            for &k in empty.iter().rev() {
+                kept.series.remove(k);
+            }
+            done = experiment::run_study(&kept, &store, &run_opts, progress)
+                .map_err(|e| e.to_string())?;
+        }
         if done.rows.is_empty() && done.missing() > 0 {
             // Nothing of it is stored yet (`--stored-only`): no empty
             // charts, and the report names it.
@@ -206,6 +228,21 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
             list.join(", ")
         );
         text.push_str(&note);
+    }
+    if !unmade_series.is_empty() {
+        let list: Vec<String> = unmade_series
+            .iter()
+            .map(|(n, label, k)| format!("`studies/{n}.toml` \"{label}\" ({k} runs)"))
+            .collect();
+        let heading = if unmade.is_empty() {
+            "\n## Not made yet under this engine\n"
+        } else {
+            ""
+        };
+        text.push_str(&format!(
+            "{heading}\nNo run of these series is in the store yet, so they are neither drawn, fitted nor counted above: {}.\n",
+            list.join(", ")
+        ));
     }
     bed_prep::file::write_atomic(&out.join("REPORT.md"), text.as_bytes())
         .map_err(|e| e.to_string())?;

@@ -88,6 +88,32 @@ pub(super) fn tick_over(v: f64, log: bool, decades: f64) -> String {
     }
 }
 
+/// The ticks of a log axis over `[lo, hi]`: (those [`tick_over`] labels,
+/// every other `m · 10^k` for integer `m` in 1–9), each inside the range.
+fn log_ticks(lo: f64, hi: f64) -> (Vec<f64>, Vec<f64>) {
+    let (mut bold, mut light) = (Vec::new(), Vec::new());
+    if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+        return (bold, light);
+    }
+    let decades = (hi / lo).log10();
+    for k in lo.log10().floor() as i32..=hi.log10().ceil() as i32 {
+        for m in 1..=9 {
+            // Written as m × 10^k from a decimal literal, so that 0.02 is the
+            // same float a label parses back to.
+            let v: f64 = format!("{m}e{k}").parse().unwrap_or(f64::NAN);
+            if !(lo..=hi).contains(&v) {
+                continue;
+            }
+            if tick_over(v, true, decades).is_empty() {
+                light.push(v);
+            } else {
+                bold.push(v);
+            }
+        }
+    }
+    (bold, light)
+}
+
 /// Writes `stem.svg` and `stem.png`.
 pub fn draw(chart: &Chart, stem: &Path) -> Result<(), Error> {
     draw_grid(std::slice::from_ref(chart), 1, stem)
@@ -186,17 +212,20 @@ pub fn on<DB: DrawingBackend>(
     }
     let (x0, x1) = range(xs(), c.log_x);
     let (y0, y1) = c.y_range.unwrap_or_else(|| range(ys(), c.log_y));
+    // Plotters' own log ticks start at the first power of ten inside the
+    // range (an axis from 0.02 to 0.6 had no tick below 0.1): the ticks are
+    // given, the labelled ones bold.
+    let log = |a: f64, b: f64| {
+        let (bold, light) = log_ticks(a, b);
+        (a..b)
+            .log_scale()
+            .with_key_points(bold)
+            .with_light_points(light)
+    };
     match (c.log_x, c.log_y) {
-        (true, true) => panel::body(
-            root,
-            c,
-            (x0..x1).log_scale(),
-            (y0..y1).log_scale(),
-            (x0, x1),
-            (y0, y1),
-        ),
-        (true, false) => panel::body(root, c, (x0..x1).log_scale(), y0..y1, (x0, x1), (y0, y1)),
-        (false, true) => panel::body(root, c, x0..x1, (y0..y1).log_scale(), (x0, x1), (y0, y1)),
+        (true, true) => panel::body(root, c, log(x0, x1), log(y0, y1), (x0, x1), (y0, y1)),
+        (true, false) => panel::body(root, c, log(x0, x1), y0..y1, (x0, x1), (y0, y1)),
+        (false, true) => panel::body(root, c, x0..x1, log(y0, y1), (x0, x1), (y0, y1)),
         (false, false) => panel::body(root, c, x0..x1, y0..y1, (x0, x1), (y0, y1)),
     }
 }
@@ -227,6 +256,23 @@ mod tests {
         assert_eq!(tick(0.25, false), "0.25");
         assert_eq!(tick(-0.0, false), "0");
         assert_eq!(tick(1.5e-4, false), "1.50e-4");
+    }
+
+    #[test]
+    fn log_ticks_cover_the_range_below_its_first_power_of_ten() {
+        // Under two decades: 1, 2 and 5 of each, also before 0.1.
+        let (bold, light) = log_ticks(0.015, 0.6);
+        assert_eq!(bold, [0.02, 0.05, 0.1, 0.2, 0.5]);
+        assert!(light.contains(&0.03) && light.contains(&0.09) && light.contains(&0.4));
+        assert!(light.iter().chain(&bold).all(|v| (0.015..=0.6).contains(v)));
+        // Over many decades: each power of ten once, labelled.
+        let (bold, light) = log_ticks(8.5e-4, 1.2);
+        assert_eq!(bold, [1e-3, 1e-2, 0.1, 1.0]);
+        assert_eq!(light.len(), 1 + 3 * 8, "9e-4, then 2–9 of three decades");
+        for v in &bold {
+            assert!(!tick_over(*v, true, (1.2f64 / 8.5e-4).log10()).is_empty());
+        }
+        assert_eq!(log_ticks(1.0, 0.5), (vec![], vec![]));
     }
 
     #[test]

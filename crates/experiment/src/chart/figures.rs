@@ -293,6 +293,8 @@ pub(super) fn added_mass(study: &Study) -> Option<Curve> {
             .map(|v| (g.speed(*v), g.force(model.closed_form(*v).force)))
             .collect(),
         line: true,
+        // In its series' colour: a model line never takes another series'.
+        style: Some(super::style_of(&series.label)),
         ..Curve::default()
     })
 }

@@ -1,15 +1,16 @@
 //! Charts: one chart type (points with error bars, lines, reference slopes
 //! and markers, on log or linear axes, the legend beside the data), drawn
 //! by [`draw()`] as SVG and PNG; [`figures`] turns a study's results into its
-//! charts, each series in one colour and marker across every figure
-//! ([`style_of`]).
+//! charts, each series in one colour and marker across every figure of its
+//! study ([`style_of`], [`start_styles`]).
+
+/// The labels given a style so far, in order: a label's index is its style.
+static STYLES: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
 
 /// The style index of a series label: the same label gets the same colour
-/// and marker in every chart this process draws (first come, first
-/// served).
+/// and marker in every chart drawn after it (first come, first served),
+/// until [`start_styles`] starts afresh.
 pub fn style_of(label: &str) -> usize {
-    use std::sync::Mutex;
-    static STYLES: Mutex<Vec<String>> = Mutex::new(Vec::new());
     let mut styles = STYLES.lock().unwrap_or_else(|e| e.into_inner());
     match styles.iter().position(|l| l == label) {
         Some(k) => k,
@@ -17,6 +18,17 @@ pub fn style_of(label: &str) -> usize {
             styles.push(label.to_string());
             styles.len() - 1
         }
+    }
+}
+
+/// Starts the styles afresh with `labels` first, in order (a study's
+/// series): they get the first styles, all distinct (40 colour–marker
+/// pairs), the same in every figure of the study however many labels
+/// earlier studies used.
+pub fn start_styles<'a>(labels: impl IntoIterator<Item = &'a str>) {
+    STYLES.lock().unwrap_or_else(|e| e.into_inner()).clear();
+    for l in labels {
+        style_of(l);
     }
 }
 

@@ -9,7 +9,8 @@ use plotters::prelude::*;
 use super::draw::tick_over;
 use super::{Chart, Curve};
 
-/// The data colours (Okabe–Ito, colour-blind safe).
+/// The data colours (seven of Okabe–Ito, colour-blind safe, its black as a
+/// dark grey; its yellow, too pale on white, replaced by a violet).
 pub(super) const DATA: [RGBColor; 8] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
@@ -18,7 +19,7 @@ pub(super) const DATA: [RGBColor; 8] = [
     RGBColor(86, 180, 233),
     RGBColor(230, 159, 0),
     RGBColor(80, 80, 80),
-    RGBColor(180, 160, 20),
+    RGBColor(117, 112, 179),
 ];
 
 /// The reference colours (slopes, lines, marks).
@@ -32,10 +33,12 @@ pub(super) const REFERENCE: [RGBColor; 6] = [
 ];
 
 /// How a curve looks: its colour and marker (see [`marker`]), from its own
-/// style index or its place in the chart: 8 colours × 5 markers.
+/// style index or its place in the chart. Colour and marker both change
+/// from one index to the next (8 colours and 5 markers, coprime: 40
+/// distinct pairs), so two series never differ by a shade alone.
 pub(super) fn look(k: usize, curve: &Curve) -> (RGBColor, usize) {
     let s = curve.style.unwrap_or(k);
-    (DATA[s % DATA.len()], s / DATA.len() % 5)
+    (DATA[s % DATA.len()], s % 5)
 }
 
 /// A line pattern: solid, dashed or dotted.
@@ -54,8 +57,8 @@ pub(super) enum Key {
 }
 
 /// A marker at `at` (data or pixel coordinates): shape 0 a disk, 1 a
-/// triangle, 2 a cross, 3 a ring, 4 a hollow triangle; `hollow` draws the
-/// outline of a disk or triangle.
+/// triangle, 2 a cross, 3 a ring, 4 a larger thin-lined hollow triangle;
+/// `hollow` draws the outline of a disk or triangle.
 fn marker<DB: DrawingBackend, C: Clone + 'static>(
     at: C,
     colour: RGBColor,
@@ -63,15 +66,17 @@ fn marker<DB: DrawingBackend, C: Clone + 'static>(
     size: i32,
     hollow: bool,
 ) -> DynElement<'static, DB, C> {
-    let outline = hollow || shape >= 3;
+    let outline = hollow || shape == 3;
     let style = if outline {
         colour.stroke_width(2)
     } else {
         ShapeStyle::from(&colour).filled()
     };
     match shape {
-        1 | 4 => TriangleMarker::new(at, size + 1, style).into_dyn(),
+        1 => TriangleMarker::new(at, size + 1, style).into_dyn(),
         2 => Cross::new(at, size, colour.stroke_width(2)).into_dyn(),
+        // Larger and thin, so that it reads as hollow beside shape 1.
+        4 => TriangleMarker::new(at, size + 3, colour.stroke_width(1)).into_dyn(),
         _ => Circle::new(at, size, style).into_dyn(),
     }
 }
@@ -360,4 +365,31 @@ where
             .map_err(|e| err(&e))?;
     }
     legend(&side, &entries(c))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_first_forty_styles_are_distinct_and_neighbours_differ_twice() {
+        let styled = |s: usize| {
+            look(
+                0,
+                &Curve {
+                    style: Some(s),
+                    ..Curve::default()
+                },
+            )
+        };
+        let looks: Vec<_> = (0..40).map(styled).collect();
+        for (i, a) in looks.iter().enumerate() {
+            for b in &looks[i + 1..] {
+                assert!(a != b, "style {i} repeats");
+            }
+        }
+        for w in looks.windows(2) {
+            assert!(w[0].0 != w[1].0 && w[0].1 != w[1].1);
+        }
+    }
 }
