@@ -309,13 +309,13 @@ fn failures(sections: &[Section]) -> String {
         .iter()
         .filter_map(|sec| {
             let n = sec.results.iter().flatten().filter(|o| o.skipped).count();
-            (n > 0).then(|| format!("{n} of {}", sec.study.name))
+            (n > 0).then(|| format!("{n} runs of `{}`", sec.study.name))
         })
         .collect();
     if !skipped.is_empty() {
         let _ = writeln!(
             s,
-            "- Not made yet, and left out of every fit and figure (not in the store when this report was written): {} runs.",
+            "- Not made yet, and left out of every fit and figure (not in the store when this report was written): {}.",
             skipped.join(", ")
         );
     }
