@@ -142,8 +142,7 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
     };
     let mut sections = Vec::new();
     let mut problems = Vec::new();
-    let mut unmade: Vec<(String, usize)> = Vec::new();
-    let mut unmade_series: Vec<(String, String, usize)> = Vec::new();
+    let mut unmade: Vec<String> = Vec::new();
     for study in &studies {
         let name = study.name.clone();
         let progress = |p: &experiment::Progress<'_>| {
@@ -163,34 +162,35 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
                 started.elapsed().as_secs_f64()
             );
         };
-        let mut done =
-            experiment::run_study(study, &store, &run_opts, progress).map_err(|e| e.to_string())?;
-        // A series none of whose runs is stored yet (`--stored-only`) is
-        // left out of the tables and charts, and the report names it.
-        let empty: Vec<usize> = (0..done.results.len())
-            .filter(|&k| {
-                let outcomes = &done.results[k];
-                !outcomes.is_empty() && outcomes.iter().all(|o| o.skipped)
-            })
-            .collect();
-        if !empty.is_empty() && empty.len() < done.results.len() {
-            let mut kept = study.clone();
-            for &k in empty.iter() {
-                let label = study.series[k].label.clone();
-                unmade_series.push((name.clone(), label, done.results[k].len()));
+        // With `--stored-only`, a series none of whose runs is stored yet is
+        // left out of the tables and charts (a study with none at all is not
+        // run), and the report names it.
+        let mut kept = study.clone();
+        if opts.stored_only {
+            let stored = |sc: &intruder::ImpactSpec| store.path(sc, &version).exists();
+            let (made, unmade_here): (Vec<_>, Vec<_>) = study
+                .series
+                .iter()
+                .cloned()
+                .partition(|se| se.scenes.is_empty() || se.scenes.iter().any(stored));
+            if made.is_empty() {
+                unmade.push(format!(
+                    "`studies/{name}.toml` ({} runs)",
+                    study.scenes().count()
+                ));
+                continue;
             }
-            for &k in empty.iter().rev() {
-                kept.series.remove(k);
+            for se in unmade_here {
+                unmade.push(format!(
+                    "`studies/{name}.toml` \"{}\" ({} runs)",
+                    se.label,
+                    se.scenes.len()
+                ));
             }
-            done = experiment::run_study(&kept, &store, &run_opts, progress)
-                .map_err(|e| e.to_string())?;
+            kept.series = made;
         }
-        if done.rows.is_empty() && done.missing() > 0 {
-            // Nothing of it is stored yet (`--stored-only`): no empty
-            // charts, and the report names it.
-            unmade.push((study.name.clone(), done.missing()));
-            continue;
-        }
+        let done =
+            experiment::run_study(&kept, &store, &run_opts, progress).map_err(|e| e.to_string())?;
         for f in experiment::draw_figures(&done, &out).map_err(|e| e.to_string())? {
             if !f.metadata().is_ok_and(|m| m.len() > 0) {
                 problems.push(format!("{} is missing", f.display()));
@@ -219,29 +219,9 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
         started.elapsed().as_secs_f64(),
     );
     if !unmade.is_empty() {
-        let list: Vec<String> = unmade
-            .iter()
-            .map(|(n, k)| format!("`studies/{n}.toml` ({k} runs)"))
-            .collect();
-        let note = format!(
-            "\n## Not made yet under this engine\n\nNo run of these studies is in the store yet, so they are neither drawn nor counted above: {}. `cargo xtask figures` makes them (and anything else missing); the report is then written again.\n",
-            list.join(", ")
-        );
-        text.push_str(&note);
-    }
-    if !unmade_series.is_empty() {
-        let list: Vec<String> = unmade_series
-            .iter()
-            .map(|(n, label, k)| format!("`studies/{n}.toml` \"{label}\" ({k} runs)"))
-            .collect();
-        let heading = if unmade.is_empty() {
-            "\n## Not made yet under this engine\n"
-        } else {
-            ""
-        };
         text.push_str(&format!(
-            "{heading}\nNo run of these series is in the store yet, so they are neither drawn, fitted nor counted above: {}.\n",
-            list.join(", ")
+            "\n## Not made yet under this engine\n\nNo run of these studies or series is in the store yet, so they are neither drawn, fitted nor counted above: {}. `cargo xtask figures` makes them (and anything else missing); the report is then written again.\n",
+            unmade.join(", ")
         ));
     }
     bed_prep::file::write_atomic(&out.join("REPORT.md"), text.as_bytes())
