@@ -10,6 +10,7 @@ macro_rules! say {
 }
 
 mod beds;
+mod carry;
 mod output;
 mod plot;
 mod study;
@@ -113,6 +114,25 @@ enum Command {
     Plot {
         /// The folder.
         dir: PathBuf,
+    },
+    /// Carry a run store's runs of an earlier code version over to this
+    /// build's, if re-runs of a sample (the cheapest run of each series
+    /// whose bed is cached, and the smallest bed of each dimension made
+    /// from nothing) match the stored runs bit for bit; otherwise nothing
+    /// is carried and the first difference is named.
+    Carry {
+        /// The earlier code version (a folder name under the store).
+        #[arg(long)]
+        from: String,
+        /// The run store.
+        #[arg(long, default_value = "granimpact-study/runs")]
+        store: PathBuf,
+        /// Re-runs at a time (threads are shared among them).
+        #[arg(long, default_value_t = 1)]
+        jobs: usize,
+        /// Print the sample and run nothing.
+        #[arg(long)]
+        plan: bool,
     },
     /// Scene files.
     Scene {
@@ -236,6 +256,12 @@ fn run(cli: Cli) -> Result<(), String> {
         ),
         Command::Study { spec, batch, quick } => study::study(&spec, &batch, quick, par),
         Command::Sweep { spec, batch } => study::sweep(&spec, &batch, par),
+        Command::Carry {
+            from,
+            store,
+            jobs,
+            plan,
+        } => carry::carry(&store, &from, jobs, par.threads(), plan),
         Command::Fit { table, json } => study::fit(&table, json.as_deref()),
         Command::Plot { dir } => {
             for p in plot::plot(&dir)? {

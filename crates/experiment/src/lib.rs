@@ -36,6 +36,7 @@
 
 pub mod batch;
 pub mod camera;
+pub mod carry;
 pub mod chart;
 pub mod error;
 pub mod fit;

@@ -1,3 +1,4 @@
+mod carry;
 mod shards;
 mod store;
 mod study_files;
