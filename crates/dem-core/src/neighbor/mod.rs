@@ -158,16 +158,25 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
         let unmoved = unmoved.filter(|u| {
             u.len() == n && last_grid.as_ref() == Some(&grid) && self.offsets.len() == n + 1
         });
-        // In the new order, and whether each cell holds a moved body.
+        // In the new order, and whether each cell has a moved body in its
+        // 3^D neighbourhood: marked from the moved bodies' cells outwards
+        // (the neighbourhood relation is symmetric), so the cost follows
+        // the moved bodies, not the cells.
         let reuse_flags = unmoved.map(|u| {
             let now: Vec<bool> = binned.order.iter().map(|&o| u[o as usize]).collect();
             let mut moved_cell = vec![false; grid.total()];
+            let mut near_moved = vec![false; grid.total()];
+            let mut around = Vec::with_capacity(27);
             for (k, &c) in binned.sorted_cell.iter().enumerate() {
-                if !now[k] {
-                    moved_cell[c as usize] = true;
+                if !now[k] && !std::mem::replace(&mut moved_cell[c as usize], true) {
+                    let x = particles.position[binned.order[k] as usize];
+                    grid.neighbours::<S>(grid.coords::<S>(&x), 1, &mut around);
+                    for &(nc, _) in &around {
+                        near_moved[nc] = true;
+                    }
                 }
             }
-            (now, moved_cell)
+            (now, near_moved)
         });
         // Keep what is needed to carry history (nothing for zero-size
         // history) or to keep rows.
@@ -183,9 +192,9 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
         particles.permute(&binned.order);
         let slabs = Slabs::new(&grid, S::DIM, &binned.start, n);
         let reuse = match (&reuse_flags, &old) {
-            (Some((unmoved, moved_cell)), Some(old)) => Some(Reuse {
+            (Some((unmoved, near_moved)), Some(old)) => Some(Reuse {
                 unmoved,
-                moved_cell,
+                near_moved,
                 order: &binned.order,
                 old_ids: old.partner_ids(),
                 old_offsets: old.offsets(),

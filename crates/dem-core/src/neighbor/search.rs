@@ -28,15 +28,15 @@ pub(super) struct Found {
 }
 
 /// What a rebuild may take from the last one instead of searching: a grain
-/// that has not moved since (`unmoved`, in the new order), in cells whose
-/// neighbourhood holds no moved body (`moved_cell`), with every old partner
+/// that has not moved since (`unmoved`, in the new order), in a cell whose
+/// 3^D neighbourhood holds no moved body (`near_moved` false), with every old partner
 /// unmoved too, has exactly the partners it had (the same bodies at the
 /// same places in the same cells of the same grid): its old row, by id
 /// (`old_ids`, `old_offsets`, by old index `order[i]`), mapped to the new
 /// indices (`index`, by id) and sorted, is what the search would find.
 pub(super) struct Reuse<'a> {
     pub unmoved: &'a [bool],
-    pub moved_cell: &'a [bool],
+    pub near_moved: &'a [bool],
     pub order: &'a [u32],
     pub old_ids: &'a [u32],
     pub old_offsets: &'a [u32],
@@ -83,8 +83,6 @@ pub(super) fn find_pairs<S: Space>(
                 let mut partners = Vec::with_capacity(8 * (b - a));
                 let mut around = Vec::with_capacity(27);
                 let mut stencil_of: Option<(u32, i64)> = None;
-                // Whether no cell of the current stencil holds a moved body.
-                let mut clean = false;
                 let mut runs: Vec<(usize, usize, [i8; 3])> = Vec::with_capacity(27);
                 let mut wall_counts = Vec::with_capacity(b - a);
                 let mut wall_ids = Vec::new();
@@ -101,34 +99,13 @@ pub(super) fn find_pairs<S: Space>(
                     wall_counts.push((wall_ids.len() - before) as u32);
                     let first = partners.len();
                     let xi = pos[i];
-                    let c = grid.coords::<S>(&xi);
-                    debug_assert_eq!(grid.linear(c) as u32, sorted_cell[i]);
-                    let reach = if large[i] {
-                        ((rad[i] + r_max + skin) / min_width).ceil() as i64
-                    } else {
-                        1
-                    };
-                    // Grains of one cell share a stencil (particles are
-                    // sorted by cell): build it once per cell.
-                    // Cells adjacent in memory (a row along x) merge
-                    // into one run of particles: fewer, longer loops.
-                    let key = (sorted_cell[i], reach);
-                    if stencil_of != Some(key) {
-                        grid.neighbours::<S>(c, reach, &mut around);
-                        runs.clear();
-                        for &(nc, wrap) in &around {
-                            match runs.last_mut() {
-                                Some((_, end, w)) if *end == nc && *w == wrap => *end = nc + 1,
-                                _ => runs.push((nc, nc + 1, wrap)),
-                            }
-                        }
-                        stencil_of = Some(key);
-                        clean =
-                            reuse.is_some_and(|r| around.iter().all(|&(c, _)| !r.moved_cell[c]));
-                    }
                     let (li, ri, idi) = (large[i], rad[i] + skin, ids[i]);
+                    // A kept row needs no stencil: only searched rows
+                    // build one.
                     let kept = match reuse {
-                        Some(r) if clean && !li && r.unmoved[i] => {
+                        Some(r)
+                            if !li && r.unmoved[i] && !r.near_moved[sorted_cell[i] as usize] =>
+                        {
                             let o = r.order[i] as usize;
                             let row = &r.old_ids
                                 [r.old_offsets[o] as usize..r.old_offsets[o + 1] as usize];
@@ -143,6 +120,31 @@ pub(super) fn find_pairs<S: Space>(
                         _ => false,
                     };
                     kept_rows += usize::from(kept);
+                    if !kept {
+                        let c = grid.coords::<S>(&xi);
+                        debug_assert_eq!(grid.linear(c) as u32, sorted_cell[i]);
+                        let reach = if li {
+                            ((rad[i] + r_max + skin) / min_width).ceil() as i64
+                        } else {
+                            1
+                        };
+                        // Grains of one cell share a stencil (particles are
+                        // sorted by cell): build it once per cell.
+                        // Cells adjacent in memory (a row along x) merge
+                        // into one run of particles: fewer, longer loops.
+                        let key = (sorted_cell[i], reach);
+                        if stencil_of != Some(key) {
+                            grid.neighbours::<S>(c, reach, &mut around);
+                            runs.clear();
+                            for &(nc, wrap) in &around {
+                                match runs.last_mut() {
+                                    Some((_, end, w)) if *end == nc && *w == wrap => *end = nc + 1,
+                                    _ => runs.push((nc, nc + 1, wrap)),
+                                }
+                            }
+                            stencil_of = Some(key);
+                        }
+                    }
                     for &(ca, cb, wrap) in if kept { &[][..] } else { &runs[..] } {
                         let (ja, jb) = (start[ca] as usize, start[cb] as usize);
                         let base = partners.len();
