@@ -484,3 +484,18 @@ pub fn carried(store: &RunStore, version: &str) -> Option<Carried> {
     let bytes = std::fs::read(store.version_dir(version).join(CARRIED)).ok()?;
     serde_json::from_slice(&bytes).ok()
 }
+
+impl Carried {
+    /// The report's sentence on where the runs come from.
+    pub fn sentence(&self) -> String {
+        let fresh = self.checks.iter().filter(|c| c.fresh_bed).count();
+        format!(
+            "**Carried runs.** The runs were made under engine `{}` and carried to this one by `granimpact carry` (rule in `experiment::carry`): {} re-runs under this engine, the cheapest run of {} of the store's {} series ({fresh} of them on a bed made from nothing), matched the stored runs bit for bit. The other {} series were not re-run (their beds were not in the cache) and are carried on that evidence. Record: `{CARRIED}` in the runs' folder.",
+            self.from,
+            self.checks.len(),
+            self.checks.len(),
+            self.groups,
+            self.unchecked,
+        )
+    }
+}

@@ -292,3 +292,25 @@ fn a_scene_file_changes_only_what_it_gives() {
     );
     let _ = std::fs::remove_dir_all(dir);
 }
+
+#[test]
+fn carry_from_a_version_with_no_runs_is_one_line_naming_the_field() {
+    let dir = tmp("carry-bad");
+    let store = dir.join("runs");
+    let out = bin()
+        .args(["carry", "--from", "no-such-version", "--store"])
+        .arg(&store)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let t = text(&out);
+    assert!(t.contains("invalid `--from`"), "{t}");
+    assert_eq!(t.trim().lines().count(), 1, "{t}");
+    let out = bin()
+        .args(["carry", "--from", "x", "--jobs", "0", "--store"])
+        .arg(&store)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(text(&out).contains("--jobs"), "{}", text(&out));
+}

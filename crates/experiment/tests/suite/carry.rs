@@ -114,6 +114,13 @@ fn identical_reruns_carry_every_file_and_record_the_check() {
     let record = carry::carried(&store, "new").expect("CARRIED.json");
     assert_eq!(record.from, "old");
     assert_eq!(record.checks.len(), 2);
+    let line = record.sentence();
+    assert!(
+        line.contains("engine `old`")
+            && line.contains("2 re-runs")
+            && line.contains("of the store's 2 series"),
+        "{line}"
+    );
     assert!(store.version_dir("new").join(CARRIED).exists());
     assert!(
         !dir.join("scratch").exists(),
