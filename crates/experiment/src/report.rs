@@ -453,7 +453,9 @@ fn force_unit(study: &crate::study::Study) -> &'static str {
 /// The collapse score of the series' off-plateau means in `unit`
 /// (`scaling_fit::collapse_score`: RMS of `log10 F̂` about one power law).
 fn collapse(fits: &[SeriesFit], unit: &str) -> String {
-    let series: Vec<(Vec<f64>, Vec<f64>)> = fits
+    // A series with no point off the plateau is left out, with its label:
+    // the scores come back in the order of the series given.
+    let (labels, series): (Vec<&str>, Vec<(Vec<f64>, Vec<f64>)>) = fits
         .iter()
         .map(|f| {
             let used: Vec<_> = f
@@ -462,18 +464,21 @@ fn collapse(fits: &[SeriesFit], unit: &str) -> String {
                 .filter(|p| !p.plateau && !p.above_range)
                 .collect();
             (
-                used.iter().map(|p| p.speed_ratio).collect(),
-                used.iter().map(|p| p.force_mean).collect(),
+                f.series.as_str(),
+                (
+                    used.iter().map(|p| p.speed_ratio).collect::<Vec<f64>>(),
+                    used.iter().map(|p| p.force_mean).collect::<Vec<f64>>(),
+                ),
             )
         })
-        .filter(|s: &(Vec<f64>, Vec<f64>)| !s.0.is_empty())
-        .collect();
+        .filter(|(_, s)| !s.0.is_empty())
+        .unzip();
     match scaling_fit::collapse_score(&series) {
         Ok((all, each)) => {
-            let parts: Vec<String> = fits
+            let parts: Vec<String> = labels
                 .iter()
                 .zip(&each)
-                .map(|(f, e)| format!("{} {e:.3}", f.series))
+                .map(|(l, e)| format!("{l} {e:.3}"))
                 .collect();
             format!(
                 "**Collapse** of {unit} against v0/v_b (points off the plateau, ≤ v_b): RMS of log10 F̂ about one power law fitted to all of them = {all:.3} decades ({:.0} %); per series: {}.",
@@ -521,6 +526,54 @@ mod tests {
 
     /// A fitted study of two series, one on the paper's laws and one far
     /// from them: the sentences count one inside and name the other.
+    /// Regression: a series with no point off the plateau, listed first,
+    /// shifted every later series' collapse score onto its neighbour's
+    /// label.
+    #[test]
+    fn a_series_all_on_the_plateau_does_not_shift_the_collapse_labels() {
+        let mut runs = Vec::new();
+        // "flat": every point on the plateau (weight far above the force);
+        // "exact": on one power law; "noisy": off it by ±20 %.
+        for k in 0..8 {
+            let v = 10f64.powf(-2.0 + 0.25 * k as f64);
+            let f = 0.5 * v.powf(4.0 / 3.0);
+            for (series, force, weight) in [
+                ("flat", f, 1e3),
+                ("exact", f, 1e-9),
+                ("noisy", f * if k % 2 == 0 { 1.2 } else { 1.0 / 1.2 }, 1e-9),
+            ] {
+                runs.push(Run {
+                    series: series.into(),
+                    speed_ratio: v,
+                    force,
+                    time: 0.3 * v.powf(-2.0 / 3.0),
+                    weight,
+                });
+            }
+        }
+        let rules = Rules::default();
+        let fits: Vec<SeriesFit> = ["flat", "exact", "noisy"]
+            .iter()
+            .map(|s| fit_series(s, &runs, &rules))
+            .collect();
+        let text = collapse(&fits, "F_max/(K D)");
+        assert!(!text.contains("flat"), "{text}");
+        let score = |label: &str| -> f64 {
+            let at = text.find(&format!("{label} ")).expect(label) + label.len() + 1;
+            text[at..]
+                .split([',', '.'])
+                .take(2)
+                .collect::<Vec<_>>()
+                .join(".")
+                .parse()
+                .unwrap()
+        };
+        // The exact series scatters less about the common law than the
+        // noisy one (log10 1.2 = 0.079 decades).
+        assert!(score("exact") < score("noisy"), "{text}");
+        assert!((score("noisy") - 0.079).abs() < 0.03, "{text}");
+    }
+
     #[test]
     fn the_agreement_sentences_follow_the_fits() {
         let mut runs = Vec::new();

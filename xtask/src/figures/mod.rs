@@ -162,27 +162,38 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
                 started.elapsed().as_secs_f64()
             );
         };
-        // With `--stored-only`, a series none of whose runs is stored yet is
-        // left out of the tables and charts (a study with none at all is not
-        // run), and the report names it.
+        // With `--stored-only`, a series is reported only once every one of
+        // its runs is made (finished, or failed and kept): a part of a
+        // series lacks speeds its fit and its local exponent at 0.1 v_b
+        // need. The others are left out of the tables and charts (a study
+        // with none left is not run), and the report names them with how
+        // far they are.
         let mut kept = study.clone();
         if opts.stored_only {
-            let stored = |sc: &intruder::ImpactSpec| store.path(sc, &version).exists();
+            let made_run = |sc: &intruder::ImpactSpec| {
+                store.path(sc, &version).exists()
+                    || store
+                        .version_dir(&version)
+                        .join(format!("{}.incomplete.json", experiment::scene_hash(sc)))
+                        .exists()
+            };
             let (made, unmade_here): (Vec<_>, Vec<_>) = study
                 .series
                 .iter()
                 .cloned()
-                .partition(|se| se.scenes.is_empty() || se.scenes.iter().any(stored));
+                .partition(|se| se.scenes.iter().all(made_run));
             if made.is_empty() {
                 unmade.push(format!(
-                    "`studies/{name}.toml` ({} runs)",
+                    "`studies/{name}.toml` ({} of {} runs made)",
+                    study.scenes().filter(|sc| made_run(sc)).count(),
                     study.scenes().count()
                 ));
                 continue;
             }
             for se in unmade_here {
+                let n = se.scenes.iter().filter(|sc| made_run(sc)).count();
                 unmade.push(format!(
-                    "`studies/{name}.toml` \"{}\" ({} runs)",
+                    "`studies/{name}.toml` \"{}\" ({n} of {} runs made)",
                     se.label,
                     se.scenes.len()
                 ));
@@ -228,7 +239,7 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
     }
     if !unmade.is_empty() {
         text.push_str(&format!(
-            "\n## Not made yet under this engine\n\nNo run of these studies or series is in the store yet, so they are neither drawn, fitted nor counted above: {}. `cargo xtask figures` makes them (and anything else missing); the report is then written again.\n",
+            "\n## Not made yet under this engine\n\nThese studies or series are not all in the store yet, so they are neither drawn, fitted nor counted above: {}. `cargo xtask figures` makes them (and anything else missing); the report is then written again.\n",
             unmade.join(", ")
         ));
     }
