@@ -455,7 +455,8 @@ fn force_unit(study: &crate::study::Study) -> &'static str {
 fn collapse(fits: &[SeriesFit], unit: &str) -> String {
     // A series with no point off the plateau is left out, with its label:
     // the scores come back in the order of the series given.
-    let (labels, series): (Vec<&str>, Vec<(Vec<f64>, Vec<f64>)>) = fits
+    type Points = (Vec<f64>, Vec<f64>);
+    let (labels, series): (Vec<&str>, Vec<Points>) = fits
         .iter()
         .map(|f| {
             let used: Vec<_> = f
