@@ -158,7 +158,7 @@ pub fn study(spec: &Path, args: &BatchArgs, quick: bool, par: Parallelism) -> Re
     let (done, complete) = run(spec, args, scale, par)?;
     if !complete {
         eprintln!(
-            "{} of {} runs are in the store; the other shards' are still to come: a call without --shard draws and reports",
+            "{} of {} runs were done as this call saw the store (read when it started, plus its own); the other shards' may still be to come: a call without --shard counts again, then draws and reports",
             done.rows.len(),
             done.study.len()
         );

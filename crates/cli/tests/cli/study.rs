@@ -92,7 +92,7 @@ fn a_study_runs_whole_or_in_shards_to_the_same_table() {
     for child in shards {
         let o = child.wait_with_output().unwrap();
         assert!(o.status.success(), "{}", text(&o));
-        assert!(text(&o).contains("still to come"), "{}", text(&o));
+        assert!(text(&o).contains("may still be to come"), "{}", text(&o));
     }
     assert!(!dir.join("sharded/results.csv").exists());
     let last = study(&dir, &spec, "sharded", &["--store", store])
