@@ -570,7 +570,10 @@ mod tests {
                 .unwrap()
         };
         // The exact series scatters less about the common law than the
-        // noisy one (log10 1.2 = 0.079 decades).
+        // noisy one. The noisy one is off its own law by ±log10 1.2 = 0.079
+        // decades; the common law is fitted to both series, so its score
+        // about that law is near 0.079, within the 0.03 the shared fit can
+        // shift it.
         assert!(score("exact") < score("noisy"), "{text}");
         assert!((score("noisy") - 0.079).abs() < 0.03, "{text}");
     }

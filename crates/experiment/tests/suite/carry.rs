@@ -139,46 +139,51 @@ fn identical_reruns_carry_every_file_and_record_the_check() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The stored run of `spec` as a re-run would give it under "new", with
+/// `change` applied: a fake re-run that differs only where told.
+fn stored_as_new(
+    store: &RunStore,
+    spec: &ImpactSpec,
+    change: impl Fn(&mut RunSummary, &mut Trace),
+) -> Result<(RunSummary, Trace), Error> {
+    let mut s = store.load(spec, "old").unwrap();
+    s.code_version = "new".into();
+    let mut t = store.load_trace(spec, "old").unwrap();
+    change(&mut s, &mut t);
+    Ok((s, t))
+}
+
 #[test]
 fn one_bit_of_difference_carries_nothing_and_names_the_field() {
     let (dir, store, cache, scenes) = old_store("carry-differ");
     let plan = carry::plan(&store, "old", &cache).unwrap();
-    let bumped = |spec: &ImpactSpec, _: &BedCache| -> Result<(RunSummary, Trace), Error> {
-        let mut s = store.load(spec, "old").unwrap();
-        s.code_version = "new".into();
-        s.f_max_raw = f64::from_bits(s.f_max_raw.to_bits() + 1);
-        Ok((s, store.load_trace(spec, "old").unwrap()))
+    let refused = |rerun: &carry::Rerun<'_>| {
+        carry::carry(
+            &store,
+            &plan,
+            &setup(&cache, "new", &dir.join("scratch"), 1),
+            rerun,
+            |_, _, _, _| {},
+        )
+        .unwrap_err()
+        .to_string()
     };
-    let err = carry::carry(
-        &store,
-        &plan,
-        &setup(&cache, "new", &dir.join("scratch"), 1),
-        &bumped,
-        |_, _, _, _| {},
-    )
-    .unwrap_err()
-    .to_string();
+    let bumped = |spec: &ImpactSpec, _: &BedCache| {
+        stored_as_new(&store, spec, |s, _| {
+            s.f_max_raw = f64::from_bits(s.f_max_raw.to_bits() + 1)
+        })
+    };
+    let err = refused(&bumped);
     assert!(err.contains("`f_max_raw`"), "{err}");
     assert!(scenes.iter().all(|s| store.load(s, "new").is_none()));
     assert!(carry::carried(&store, "new").is_none());
 
-    // A trace that moved is a difference too.
-    let moved = |spec: &ImpactSpec, _: &BedCache| -> Result<(RunSummary, Trace), Error> {
-        let mut s = store.load(spec, "old").unwrap();
-        s.code_version = "new".into();
-        let mut t = store.load_trace(spec, "old").unwrap();
-        t.force[3] *= 1.0 + 1e-15;
-        Ok((s, t))
+    // A trace that moved is a difference too (1 + 1e-15 is 4 ulp above 1,
+    // so the product differs in its last bits).
+    let moved = |spec: &ImpactSpec, _: &BedCache| {
+        stored_as_new(&store, spec, |_, t| t.force[3] *= 1.0 + 1e-15)
     };
-    let err = carry::carry(
-        &store,
-        &plan,
-        &setup(&cache, "new", &dir.join("scratch"), 1),
-        &moved,
-        |_, _, _, _| {},
-    )
-    .unwrap_err()
-    .to_string();
+    let err = refused(&moved);
     assert!(err.contains("`trace.force[3]`"), "{err}");
     assert!(scenes.iter().all(|s| store.load(s, "new").is_none()));
     let _ = std::fs::remove_dir_all(&dir);
