@@ -196,25 +196,40 @@ impl<'a> Batch<'a> {
             .filter(|&i| out[i].is_none() && own && self.run_missing && self.shard.owns(i))
             .collect();
         // Each missing bed first, once, on every thread (jobs sharing a bed
-        // would otherwise each make it); a bed that cannot be made fails
-        // its runs below, with the reason.
+        // would otherwise each make it). A bed that cannot be made fails
+        // each of its runs with the reason, without being tried again: a
+        // settling is deterministic, and a deep bed's takes hours.
         let mut beds: Vec<&ImpactSpec> = Vec::new();
         for &i in &todo {
             if !beds.iter().any(|b| b.bed == scenes[i].bed) {
                 beds.push(&scenes[i]);
             }
         }
+        let mut bed_failures: Vec<(&bed_prep::BedSpec, String)> = Vec::new();
         for scene in beds {
             if scene.bed.file.is_none() && self.cache.path(&scene.bed).exists() {
                 continue;
             }
             let par = Parallelism::Threads(self.threads);
-            let _ = crate::run::prepare_bed(scene, &self.cache, par, |p| {
+            let made = crate::run::prepare_bed(scene, &self.cache, par, |p| {
                 if let Some(f) = self.bed_progress {
                     f(p)
                 }
             });
+            if let Err(e) = made {
+                let runs = todo.iter().filter(|&&i| scenes[i].bed == scene.bed).count();
+                bed_failures.push((
+                    &scene.bed,
+                    format!("its bed could not be made (tried once for its {runs} runs): {e}"),
+                ));
+            }
         }
+        let bed_failure = |spec: &ImpactSpec| {
+            bed_failures
+                .iter()
+                .find(|(b, _)| **b == spec.bed)
+                .map(|(_, why)| why.clone())
+        };
         let threads = (self.threads / self.jobs).max(1);
         let next = AtomicUsize::new(0);
         let done = AtomicUsize::new(0);
@@ -229,10 +244,18 @@ impl<'a> Batch<'a> {
                         let t = Instant::now();
                         // Another process on the same store (an unsharded
                         // call beside this one) may have made it since.
-                        let outcome = match self.stored(&scenes[i], traces) {
-                            Some(o) => o,
-                            None => self.run_one(&scenes[i], None, traces, threads),
-                        };
+                        let outcome =
+                            match (self.stored(&scenes[i], traces), bed_failure(&scenes[i])) {
+                                (Some(o), _) => o,
+                                (None, Some(why)) => Outcome {
+                                    summary: None,
+                                    trace: None,
+                                    failure: Some(why),
+                                    reused: false,
+                                    skipped: false,
+                                },
+                                (None, None) => self.run_one(&scenes[i], None, traces, threads),
+                            };
                         let p = Progress {
                             done: done.fetch_add(1, Ordering::SeqCst) + 1,
                             total: todo.len(),

@@ -30,3 +30,19 @@ pub fn force_scale<S: Space, L: ContactLaw<S>>(
         .unwrap_or(0.0);
     S::norm_squared(net).sqrt().max(elastic).max(1e-300)
 }
+
+/// The Hertz (α = 3/2) restitution dashpot for `e`, calibrated once per
+/// test process: a calibration bisects over ~30 RK4 collisions (about
+/// 0.1 s), and a property over fixed `e` needs the same β in every case.
+#[allow(dead_code)] // not every test file uses every helper
+pub fn hertz_dashpot(e: f64) -> RestitutionDashpot {
+    use std::sync::Mutex;
+    static CALIBRATED: Mutex<Vec<(u64, RestitutionDashpot)>> = Mutex::new(Vec::new());
+    let mut known = CALIBRATED.lock().unwrap_or_else(|p| p.into_inner());
+    if let Some((_, d)) = known.iter().find(|(bits, _)| *bits == e.to_bits()) {
+        return *d;
+    }
+    let d = RestitutionDashpot::from_restitution(1.5, e).unwrap();
+    known.push((e.to_bits(), d));
+    d
+}

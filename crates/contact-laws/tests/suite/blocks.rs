@@ -61,11 +61,16 @@ fn swapped(p: &PairState<Dim3>) -> PairState<Dim3> {
 
 type HertzMindlinRolling = WithRolling<Contact<Hertzian, RestitutionDashpot, Mindlin>>;
 
-fn hertz_mindlin(e: f64, mu: f64, x: f64, rolling: RollingResistance) -> HertzMindlinRolling {
+fn hertz_mindlin(
+    dashpot: RestitutionDashpot,
+    mu: f64,
+    x: f64,
+    rolling: RollingResistance,
+) -> HertzMindlinRolling {
     WithRolling::new(
         Contact::new(
             Hertzian::new(1.0e3).unwrap(),
-            RestitutionDashpot::from_restitution(1.5, e).unwrap(),
+            dashpot,
             Mindlin::new(mu, 1.0e3, 0.3, x).unwrap(),
         ),
         rolling,
@@ -111,7 +116,7 @@ proptest! {
     fn new_laws_have_no_force_without_overlap(gap in 0.0..2.0f64, mut p in pair3()) {
         let dist = p.radii[0] + p.radii[1] + gap;
         p.separation = p.separation.normalize() * dist;
-        let law = hertz_mindlin(0.5, 0.5, 1.0, RollingResistance::new(50.0, 1.0, 0.1).unwrap());
+        let law = hertz_mindlin(common::hertz_dashpot(0.5), 0.5, 1.0, RollingResistance::new(50.0, 1.0, 0.1).unwrap());
         let mut h = Default::default();
         prop_assert!(pair_forces::<Dim3, _>(&law, &p, 1e-3, &mut h).is_none());
         let mut h2 = Default::default();
@@ -119,11 +124,13 @@ proptest! {
     }
 
     #[test]
-    fn new_laws_are_symmetric(p in pair3(), mu in 0.0..1.0f64, e in 0.05..1.0f64, kr in 0.0..100.0f64) {
+    fn new_laws_are_symmetric(p in pair3(), mu in 0.0..1.0f64, beta in 0.0..3.0f64, kr in 0.0..100.0f64) {
         // Swapping i and j gives the opposite force and swapped torques; the
         // total angular momentum balance τ_i + τ_j + (x_i − x_j) × F = 0
         // holds with rolling torques too (they come in opposite pairs).
-        let law = hertz_mindlin(e, mu, 0.5, RollingResistance::new(kr, 0.3, 0.2).unwrap());
+        // Any β ≥ 0 (β = 3 is e ≈ 0.03 for Hertz); the symmetry does not
+        // depend on β being a calibrated one.
+        let law = hertz_mindlin(RestitutionDashpot::new(beta).unwrap(), mu, 0.5, RollingResistance::new(kr, 0.3, 0.2).unwrap());
         let (mut h1, mut h2) = (Default::default(), Default::default());
         let f = pair_forces::<Dim3, _>(&law, &p, 1e-3, &mut h1).unwrap();
         let g = pair_forces::<Dim3, _>(&law, &swapped(&p), 1e-3, &mut h2).unwrap();
@@ -145,7 +152,7 @@ proptest! {
     #[test]
     fn mindlin_and_rolling_respect_their_caps(p in pair3(), mu in 0.0..1.5f64, mu_r in 0.0..0.5f64,
                                               x in 0.0..5.0f64, xi in vec3(), steps in 1usize..20) {
-        let law = hertz_mindlin(0.3, mu, x, RollingResistance::new(1.0e3, 5.0, mu_r).unwrap());
+        let law = hertz_mindlin(common::hertz_dashpot(0.3), mu, x, RollingResistance::new(1.0e3, 5.0, mu_r).unwrap());
         let mut h = RollingHistory { inner: TangentialSpring { displacement: xi * 0.1 }, rolling: xi * 0.05 };
         let n = p.separation.normalize();
         for _ in 0..steps {

@@ -21,7 +21,7 @@ fn law(mu: f64, kr: f64) -> Law {
     WithRolling::new(
         Contact::new(
             Hertzian::new(1.0e3).unwrap(),
-            RestitutionDashpot::from_restitution(1.5, 0.5).unwrap(),
+            common::hertz_dashpot(0.5),
             Mindlin::new(mu, 1.0e3, 0.3, 0.5).unwrap(),
         ),
         RollingResistance::new(kr, 0.3, 0.2).unwrap(),

@@ -86,3 +86,31 @@ fn a_scene_runs_from_data_and_its_store_resumes_only_the_same_run() {
     assert!(store.load(&p2, "v1").is_none());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Regression: a bed that cannot be made used to be settled again for each
+/// of its runs (on a 161,280-disk bed, ten minutes per run, each failing
+/// the same way); it is tried once and each run fails with its reason.
+#[test]
+fn a_bed_that_cannot_be_made_fails_its_runs_once_with_the_reason() {
+    let dir = super::tmp("bed-fails");
+    let store = RunStore::new(dir.join("runs"));
+    let mut spec = small_scene();
+    spec.bed.protocol.max_steps = 10; // far from settled
+    let mut faster = spec.clone();
+    faster.intruder.speed *= 2.0;
+    let batch = experiment::Batch::new(&store)
+        .with_cache(BedCache::new(dir.join("beds")))
+        .with_threads(1);
+    let out = batch.run(&[spec, faster], false, |_| {});
+    for o in &out {
+        let why = o.failure.as_deref().expect("the run fails");
+        assert!(
+            why.starts_with(
+                "its bed could not be made (tried once for its 2 runs): bed not static"
+            ),
+            "{why}"
+        );
+        assert!(o.summary.is_none() && !o.reused && !o.skipped);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
