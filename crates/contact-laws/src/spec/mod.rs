@@ -144,6 +144,14 @@ pub trait LawVisitor<S: Space> {
     fn visit<L: ContactLaw<S> + Copy + core::fmt::Debug + 'static>(self, law: L) -> Self::Output;
 }
 
+fn mindlin_below_3d(dimension: usize) -> ParameterError {
+    refused(
+        "tangential",
+        dimension as f64,
+        "\"linear\" in 2D (\"mindlin\" needs a sphere contact, dimension 3)",
+    )
+}
+
 fn refused(field: &'static str, value: f64, allowed: &'static str) -> ParameterError {
     ParameterError {
         field,
@@ -276,11 +284,7 @@ impl LawSpec {
     /// ```
     pub fn check_dimension(&self, dimension: usize) -> Result<(), ParameterError> {
         if dimension != 3 && self.tangential == TangentialForm::Mindlin && self.needs_spin() {
-            return Err(refused(
-                "tangential",
-                dimension as f64,
-                "\"linear\" in 2D (\"mindlin\" needs a sphere contact, dimension 3)",
-            ));
+            return Err(mindlin_below_3d(dimension));
         }
         Ok(())
     }

@@ -109,6 +109,12 @@ impl LawSpec {
                             let b = o.map(|(n2, d2)| Contact::new(n2, d2, t(second.unwrap())));
                             with_rolling(builder, self, second, a, b)
                         }
+                        // Refused below 3D by `check_dimension`, which ran
+                        // first; the inline const keeps the 2D engines of
+                        // the Mindlin laws from being compiled at all.
+                        TangentialForm::Mindlin if const { S::DIM != 3 } => {
+                            Err(mindlin_below_3d(S::DIM))
+                        }
                         TangentialForm::Mindlin => {
                             let t = |l: &LawSpec| {
                                 Mindlin::new(
