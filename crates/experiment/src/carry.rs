@@ -490,7 +490,7 @@ impl Carried {
     pub fn sentence(&self) -> String {
         let fresh = self.checks.iter().filter(|c| c.fresh_bed).count();
         format!(
-            "**Carried runs.** The runs were made under engine `{}` and carried to this one by `granimpact carry` (rule in `experiment::carry`): {} re-runs under this engine, the cheapest run of {} of the store's {} series ({fresh} of them on a bed made from nothing), matched the stored runs bit for bit. The other {} series were not re-run (their beds were not in the cache) and are carried on that evidence. Record: `{CARRIED}` in the runs' folder.",
+            "**Carried runs.** The runs were stored under engine `{}` (made there or carried to it; git holds each earlier record) and carried to this one by `granimpact carry` (rule in `experiment::carry`): {} re-runs under this engine, the cheapest run of {} of the store's {} series ({fresh} of them on a bed made from nothing), matched the stored runs bit for bit. The other {} series were not re-run (their beds were not in the cache) and are carried on that evidence. Record: `{CARRIED}` in the runs' folder.",
             self.from,
             self.checks.len(),
             self.checks.len(),
