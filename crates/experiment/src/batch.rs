@@ -316,10 +316,7 @@ impl<'a> Batch<'a> {
     /// The kept partial summary of a run of `spec` that failed, as its
     /// outcome (the failure is the summary's `incomplete` diagnostic).
     fn stored_failure(&self, spec: &ImpactSpec) -> Option<Outcome> {
-        let path = self
-            .store
-            .version_dir(&self.version)
-            .join(format!("{}.incomplete.json", crate::run::scene_hash(spec)));
+        let path = self.store.incomplete_path(spec, &self.version);
         let s: RunSummary = serde_json::from_slice(&std::fs::read(path).ok()?).ok()?;
         (&s.scene == spec && s.code_version == self.version).then(|| Outcome {
             failure: Some(format!(

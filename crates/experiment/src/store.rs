@@ -205,6 +205,13 @@ impl RunStore {
             .join(format!("{}.json", scene_hash(spec)))
     }
 
+    /// Where a run of `spec` under `version` that failed is kept, with what
+    /// it recorded (see [`RunStore::save`]).
+    pub fn incomplete_path(&self, spec: &ImpactSpec, version: &str) -> PathBuf {
+        self.version_dir(version)
+            .join(format!("{}.incomplete.json", scene_hash(spec)))
+    }
+
     /// The finished run of `spec`, if its file exists, parses, is complete
     /// and matches the scene and `version`.
     pub fn load(&self, spec: &ImpactSpec, version: &str) -> Option<RunSummary> {

@@ -171,11 +171,7 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
         let mut kept = study.clone();
         if opts.stored_only {
             let made_run = |sc: &intruder::ImpactSpec| {
-                store.path(sc, &version).exists()
-                    || store
-                        .version_dir(&version)
-                        .join(format!("{}.incomplete.json", experiment::scene_hash(sc)))
-                        .exists()
+                store.path(sc, &version).exists() || store.incomplete_path(sc, &version).exists()
             };
             let (made, unmade_here): (Vec<_>, Vec<_>) = study
                 .series
