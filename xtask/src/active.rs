@@ -79,18 +79,7 @@ fn scenes(quick: bool) -> Vec<Scene> {
         s.intruder.speed = v * s.vb();
         Ok(s)
     };
-    let three = move |bed: &'static str, d: f64| {
-        move |v: f64| -> Result<ImpactSpec, String> {
-            let bed = crate::figure_beds::spec(bed, quick)?;
-            let mut s = ImpactSpec::paper_fig3a(bed.grains, v);
-            s.intruder.density = 4.0 * bed.density;
-            s.bed = bed;
-            s.intruder.diameter = if quick { 4.0 } else { d };
-            s.intruder.lateral = vec![0.5, 0.5];
-            s.intruder.speed = v * s.vb();
-            Ok(s)
-        }
-    };
+    let three = move |bed: &'static str, d: f64| move |v: f64| scene_3d(bed, d, quick, v);
     let speeds_2d = if quick {
         vec![0.1, 1.0]
     } else {
@@ -118,6 +107,20 @@ fn scenes(quick: bool) -> Vec<Scene> {
             make: Box::new(three("3d100k:tiled", 10.0)),
         },
     ]
+}
+
+/// The 3D scene of the measurement on figure bed `bed` (`figure_beds`):
+/// intruder diameter `d` (4 in the quick set), σ_i = 4 σ_g, at the bed's
+/// centre, at `v` v_b.
+pub(crate) fn scene_3d(bed: &str, d: f64, quick: bool, v: f64) -> Result<ImpactSpec, String> {
+    let bed = crate::figure_beds::spec(bed, quick)?;
+    let mut s = ImpactSpec::paper_fig3a(bed.grains, v);
+    s.intruder.density = 4.0 * bed.density;
+    s.bed = bed;
+    s.intruder.diameter = if quick { 4.0 } else { d };
+    s.intruder.lateral = vec![0.5, 0.5];
+    s.intruder.speed = v * s.vb();
+    Ok(s)
 }
 
 fn rel(a: f64, b: f64) -> f64 {

@@ -31,7 +31,7 @@ use dem_core::Parallelism;
 use experiment::study::{Scale, Study};
 use intruder::{ImpactSpec, run_impact};
 
-use crate::lammps::{input_head, lmp_found, read_forces, run_lmp, write_impact_data};
+use crate::lammps::{input_head, lmp_found, parse_log, read_forces, run_lmp, write_impact_data};
 
 /// Options of `cargo xtask lammps-impact`.
 #[derive(Clone, Debug)]
@@ -78,14 +78,14 @@ fn scenes(root: &Path, quick: bool) -> Result<Vec<ImpactSpec>, String> {
 }
 
 /// LAMMPS's run of `spec` on `bed` for `steps` steps of `dt`: the per-step
-/// grain force on the intruder (`f_z + M g`).
+/// grain force on the intruder (`f_z + M g`) and the run's `Loop time` (s).
 fn lammps_run(
     spec: &ImpactSpec,
     bed: &Bed<Dim3>,
     dt: f64,
     steps: usize,
     dir: &Path,
-) -> Result<Vec<f64>, String> {
+) -> Result<(Vec<f64>, f64), String> {
     let pair = lammps_pair(&spec.bed.law, 3).map_err(|e| e.to_string())?;
     let model = pair
         .pair_coeff
@@ -111,9 +111,13 @@ run {steps}
         g = spec.bed.gravity,
     );
     std::fs::write(dir.join("in.impact"), &input).map_err(|e| e.to_string())?;
-    run_lmp(dir)?;
+    let log = run_lmp(dir)?;
+    let (loop_seconds, _, _) = parse_log(&log).ok_or("no \"Loop time\" line in the LAMMPS log")?;
     let weight = spec.intruder_mass() * spec.bed.gravity;
-    Ok(read_forces(dir)?.iter().map(|f| f + weight).collect())
+    Ok((
+        read_forces(dir)?.iter().map(|f| f + weight).collect(),
+        loop_seconds,
+    ))
 }
 
 fn percent(ours: f64, theirs: f64) -> String {
@@ -152,9 +156,10 @@ pub fn run(root: &Path, o: &Options) -> Result<(), String> {
     );
     let _ = writeln!(
         out,
-        "| v0/v_b | lateral | steps | F_max LAMMPS | ΔF_max (ours) | ΔF_max (convention = lammps) | t_max LAMMPS | Δt_max (ours) | Δt_max (convention = lammps) |\n|---:|---|---:|---:|---:|---:|---:|---:|---:|"
+        "| v0/v_b | lateral | steps | F_max LAMMPS | ΔF_max (ours) | ΔF_max (convention = lammps) | t_max LAMMPS | Δt_max (ours) | Δt_max (convention = lammps) | LAMMPS loop / our run (s) |\n|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|"
     );
     print!("{out}");
+    let mut speed = Vec::new();
     for &ratio in &o.speeds {
         for scene in &scenes {
             let mut spec = scene.clone();
@@ -169,7 +174,9 @@ pub fn run(root: &Path, o: &Options) -> Result<(), String> {
             let mut lammps_form = spec.clone();
             lammps_form.bed.law.convention = Some(Convention::Lammps);
             let ours_l = run_impact(&lammps_form, &bed, par).map_err(|e| e.to_string())?;
-            let theirs = lammps_run(&spec, &bed, ours.dt, ours.samples.len(), &dir)?;
+            let (theirs, lammps_seconds) =
+                lammps_run(&spec, &bed, ours.dt, ours.samples.len(), &dir)?;
+            speed.push(lammps_seconds / ours.wall_seconds);
             let threshold = 1e-12 * ours.weight;
             let series = |r: &intruder::ImpactRecord| -> Vec<f64> {
                 r.samples.iter().map(|s| s.force).collect()
@@ -179,16 +186,27 @@ pub fn run(root: &Path, o: &Options) -> Result<(), String> {
             let (fb, tb) = peak(&series(&ours_l), threshold, ours.dt).ok_or_else(none)?;
             let (fl, tl) = peak(&theirs, threshold, ours.dt).ok_or_else(none)?;
             let row = format!(
-                "| {ratio} | {:?} | {} | {fl:.5e} | {} | {} | {tl:.4e} | {} | {} |",
+                "| {ratio} | {:?} | {} | {fl:.5e} | {} | {} | {tl:.4e} | {} | {} | {lammps_seconds:.2} / {:.2} |",
                 spec.intruder.lateral,
                 ours.samples.len(),
                 percent(fa, fl),
                 percent(fb, fl),
                 percent(ta, tl),
                 percent(tb, tl),
+                ours.wall_seconds,
             );
             println!("{row}");
         }
+    }
+    speed.sort_by(f64::total_cmp);
+    if let Some(m) = speed.get(speed.len() / 2) {
+        let listed: Vec<String> = speed.iter().map(|r| format!("{r:.2}")).collect();
+        println!(
+            "\nHertz–Mindlin speed ratio (LAMMPS `{}` loop time / our run, {} thread(s) against 1 core): {m:.2}× (median of the rows, sorted: {}; goal ≥ 2.5× per core). Our time is the run alone (the bed loaded before), LAMMPS's its `Loop time` (setup excluded); each pair ran ours first, then LAMMPS's.",
+            pair.pair_style,
+            o.threads,
+            listed.join(", ")
+        );
     }
     Ok(())
 }

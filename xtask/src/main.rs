@@ -11,6 +11,7 @@
 //! - `lammps-impact`: one bed impacted in both codes ([`lammps_impact`]).
 
 mod active;
+mod answer;
 mod beds;
 mod bench;
 mod figure_beds;

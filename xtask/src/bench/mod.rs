@@ -134,6 +134,10 @@ pub struct BenchArgs {
     /// Run scene (c) in LAMMPS too (needs `lmp`).
     #[arg(long)]
     vs_lammps: bool,
+    /// Time to F_max on the 100,000-sphere bed, ours with the active region
+    /// against LAMMPS on the whole bed (needs `lmp`).
+    #[arg(long)]
+    time_to_answer: bool,
     /// Skip the O(N) scaling check.
     #[arg(long)]
     no_scaling: bool,
@@ -154,6 +158,7 @@ struct Options {
     quick: bool,
     threads: Vec<usize>,
     vs_lammps: bool,
+    time_to_answer: bool,
     scaling: bool,
     write: bool,
     scenes: Vec<Scene>,
@@ -187,6 +192,7 @@ impl BenchArgs {
             quick: self.quick,
             threads: self.threads.clone(),
             vs_lammps: self.vs_lammps,
+            time_to_answer: self.time_to_answer,
             scaling: !self.no_scaling,
             write: !self.no_write,
             scenes: self
@@ -277,6 +283,9 @@ pub fn bench(args: &BenchArgs, line: String) -> Result<(), String> {
     if o.vs_lammps {
         report.push_str(&lammps::compare(o.quick, o.repeats)?);
     }
+    if o.time_to_answer {
+        report.push_str(&crate::answer::compare(o.quick, o.repeats)?);
+    }
     println!("{report}");
     if o.write && !o.quick {
         let mut key: Vec<&str> = o.scenes.iter().map(|x| x.key()).collect();
@@ -287,6 +296,9 @@ pub fn bench(args: &BenchArgs, line: String) -> Result<(), String> {
         }
         if o.vs_lammps {
             key.push_str(" + LAMMPS");
+        }
+        if o.time_to_answer {
+            key.push_str(" + time to answer");
         }
         if let Some(n) = scenes::GRAINS_3D.get() {
             key.push_str(&format!(", 3D scenes at {n} grains"));
