@@ -57,27 +57,40 @@ pub(super) enum Key {
 }
 
 /// A marker at `at` (data or pixel coordinates): shape 0 a disk, 1 a
-/// triangle, 2 a cross, 3 a ring, 4 a larger thin-lined hollow triangle;
-/// `hollow` draws the outline of a disk or triangle.
+/// triangle, 2 a cross, 3 a ring, 4 a larger hollow triangle; `hollow`
+/// draws the outline of a disk or triangle. A hollow triangle is two
+/// elements, the outline and a white inside (plotters' `TriangleMarker`
+/// fills whatever its style), so this returns one or two.
 fn marker<DB: DrawingBackend, C: Clone + 'static>(
     at: C,
     colour: RGBColor,
     shape: usize,
     size: i32,
     hollow: bool,
-) -> DynElement<'static, DB, C> {
+) -> Vec<DynElement<'static, DB, C>> {
     let outline = hollow || shape == 3;
     let style = if outline {
         colour.stroke_width(2)
     } else {
         ShapeStyle::from(&colour).filled()
     };
+    let filled = ShapeStyle::from(&colour).filled();
+    let inside = ShapeStyle::from(&WHITE).filled();
+    // Circumradius minus what leaves a line about 1.5 px wide: the inradius
+    // is half the circumradius, so the inner triangle is 3 px smaller.
+    let hollow_triangle = |r: i32| {
+        vec![
+            TriangleMarker::new(at.clone(), r, filled).into_dyn(),
+            TriangleMarker::new(at.clone(), r - 3, inside).into_dyn(),
+        ]
+    };
     match shape {
-        1 => TriangleMarker::new(at, size + 1, style).into_dyn(),
-        2 => Cross::new(at, size, colour.stroke_width(2)).into_dyn(),
-        // Larger and thin, so that it reads as hollow beside shape 1.
-        4 => TriangleMarker::new(at, size + 3, colour.stroke_width(1)).into_dyn(),
-        _ => Circle::new(at, size, style).into_dyn(),
+        1 if outline => hollow_triangle(size + 1),
+        1 => vec![TriangleMarker::new(at, size + 1, style).into_dyn()],
+        2 => vec![Cross::new(at, size, colour.stroke_width(2)).into_dyn()],
+        // Larger, so that it reads as hollow beside shape 1.
+        4 => hollow_triangle(size + 3),
+        _ => vec![Circle::new(at, size, style).into_dyn()],
     }
 }
 
@@ -96,7 +109,9 @@ pub(super) fn legend<DB: DrawingBackend>(
         let x = 8;
         match key {
             Key::Marker(c, shape, hollow) => {
-                area.draw(&marker::<DB, _>((x + 12, y), *c, *shape, 5, *hollow))
+                marker::<DB, _>((x + 12, y), *c, *shape, 5, *hollow)
+                    .iter()
+                    .try_for_each(|m| area.draw(m))
                     .map_err(|e| err(&e))?;
             }
             Key::Line(c, pattern, width) => {
@@ -310,7 +325,7 @@ where
                 curve
                     .points
                     .iter()
-                    .map(|&p| marker::<DB, _>(p, colour, shape, 5, false)),
+                    .flat_map(|&p| marker::<DB, _>(p, colour, shape, 5, false)),
             )
             .map_err(|e| err(&e))?;
     }
@@ -359,9 +374,7 @@ where
     for m in &c.marks {
         let colour = REFERENCE[if m.filled { 1 } else { 0 }];
         chart
-            .draw_series(std::iter::once(marker::<DB, _>(
-                m.at, colour, 0, 7, !m.filled,
-            )))
+            .draw_series(marker::<DB, _>(m.at, colour, 0, 7, !m.filled))
             .map_err(|e| err(&e))?;
     }
     legend(&side, &entries(c))
