@@ -165,6 +165,8 @@ fn root() -> Result<&'static Path, String> {
 }
 
 fn main() -> ExitCode {
+    // Freed lists go back to the system: a resident set near the live heap.
+    experiment::allocator::return_large_blocks();
     let line = std::env::args().skip(1).collect::<Vec<_>>().join(" ");
     let cli = Cli::parse();
     let result = match cli.task {

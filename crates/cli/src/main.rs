@@ -209,6 +209,8 @@ fn bed_for<S: Space>(scene: &ImpactSpec, par: Parallelism) -> Result<Bed<S>, bed
 }
 
 fn main() -> ExitCode {
+    // Freed lists go back to the system: a resident set near the live heap.
+    experiment::allocator::return_large_blocks();
     let cli = Cli::parse();
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,

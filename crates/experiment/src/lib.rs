@@ -34,6 +34,7 @@
 //! run's physics: runs of one version are reused by every tool, runs of
 //! another are never mixed in.
 
+pub mod allocator;
 pub mod batch;
 pub mod camera;
 pub mod carry;
