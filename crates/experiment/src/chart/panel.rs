@@ -405,4 +405,33 @@ mod tests {
             assert!(w[0].0 != w[1].0 && w[0].1 != w[1].1);
         }
     }
+
+    /// A hollow triangle is white inside and its colour on its edge; a
+    /// filled one is its colour at its centre (plotters' own triangle
+    /// fills whatever its style, which drew every hollow triangle filled).
+    #[test]
+    fn a_hollow_triangle_is_white_inside() {
+        let (w, h) = (40u32, 40u32);
+        let draw = |shape: usize| -> Vec<u8> {
+            let mut buf = vec![255u8; (w * h * 3) as usize];
+            {
+                let area = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+                for m in marker::<BitMapBackend<'_>, _>((20, 20), DATA[1], shape, 5, false) {
+                    area.draw(&m).unwrap();
+                }
+                area.present().unwrap();
+            }
+            buf
+        };
+        let px = |buf: &[u8], x: u32, y: u32| {
+            let k = ((y * w + x) * 3) as usize;
+            (buf[k], buf[k + 1], buf[k + 2])
+        };
+        let colour = (DATA[1].0, DATA[1].1, DATA[1].2);
+        let hollow = draw(4);
+        assert_eq!(px(&hollow, 20, 20), (255, 255, 255));
+        assert!((0..h).any(|y| px(&hollow, 20, y) == colour));
+        let filled = draw(1);
+        assert_eq!(px(&filled, 20, 20), colour);
+    }
 }
