@@ -26,7 +26,7 @@ use dem_core::Parallelism;
 use experiment::run_scene;
 use intruder::ImpactRecord;
 
-use crate::lammps::{HertzHistory, lmp_found, parse_log, peak, read_forces, run_lmp};
+use crate::lammps::{HertzHistory, parse_log, peak, read_forces, run_lmp};
 
 /// The accuracy the answer must have: |ΔF_max| / F_max of the full run.
 const ACCURACY: f64 = 1e-4;
@@ -72,14 +72,7 @@ fn median(mut x: Vec<f64>) -> f64 {
 
 /// The section for BENCHMARKS.md, with one `Time to answer` line per speed.
 pub fn compare(quick: bool, repeats: usize) -> Result<String, String> {
-    if !lmp_found() {
-        return Err(
-            "`--time-to-answer` needs LAMMPS's `lmp` on the PATH (Debian: apt-get install lammps)"
-                .into(),
-        );
-    }
-    let dir = std::env::temp_dir().join(format!("granimpact-answer-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    let dir = crate::lammps::scratch("time-to-answer")?;
     let cache = BedCache::default_location();
     let one = Parallelism::Threads(1);
     let mut s = String::new();

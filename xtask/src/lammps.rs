@@ -1,4 +1,5 @@
-//! Scene (c) side by side with LAMMPS (`cargo xtask bench --vs-lammps`).
+//! Scene (c) side by side with LAMMPS (`cargo xtask bench --vs-lammps`;
+//! scene (a), the 2D one, is in [`crate::lammps_2d`]).
 //!
 //! The same bed (exported as a LAMMPS data file, the intruder as atom type
 //! 2 at the same launch position and speed), the same time step and number
@@ -102,14 +103,14 @@ fn our_restitution(law: &contact_laws::LawSpec, d: f64, m: f64, v: f64) -> f64 {
     .restitution
 }
 
-struct LammpsRun {
-    loop_seconds: f64,
-    steps: u64,
-    atoms: usize,
-    f_max: f64,
-    t_max: f64,
+pub(crate) struct LammpsRun {
+    pub(crate) loop_seconds: f64,
+    pub(crate) steps: u64,
+    pub(crate) atoms: usize,
+    pub(crate) f_max: f64,
+    pub(crate) t_max: f64,
     /// Grain force on the intruder at every step.
-    forces: Vec<f64>,
+    pub(crate) forces: Vec<f64>,
 }
 
 /// How the two F(t) curves compare, each taken from its own first contact
@@ -334,18 +335,19 @@ fn run_lammps(quick: bool, dir: &Path) -> Result<(LammpsRun, crate::Measurement,
 /// type 2) at its launch position and speed, in the box LAMMPS runs it in
 /// (the bed's periodic sides; z from −1 to a diameter above the top).
 /// Returns the intruder's atom id.
-pub(crate) fn write_impact_data(
+pub(crate) fn write_impact_data<S: Space>(
     spec: &intruder::ImpactSpec,
-    bed: &bed_prep::Bed<Dim3>,
+    bed: &bed_prep::Bed<S>,
     dir: &Path,
 ) -> Result<u64, String> {
     let mut particles = bed.particles.clone();
     let x0 = launch_position(spec, bed);
     let v0 = spec.intruder.speed;
+    let up = S::DIM - 1;
     let id = particles
         .push(
             x0,
-            <Dim3 as Space>::from_fn(|k| if k == 2 { -v0 } else { 0.0 }),
+            S::from_fn(|k| if k == up { -v0 } else { 0.0 }),
             0.5 * spec.intruder.diameter,
             spec.intruder_mass(),
         )
@@ -353,11 +355,17 @@ pub(crate) fn write_impact_data(
     let top = particles
         .positions()
         .iter()
-        .map(|x| x.z)
+        .map(|x| S::component(x, up))
         .fold(0.0, f64::max)
         + spec.intruder.diameter;
     let h = spec.bed.horizontal();
-    let mut data = DataFile::from_particles(&particles, [[0.0, h[0]], [0.0, h[1]], [-1.0, top]]);
+    // 2D: x across, y up, z the thin periodic axis LAMMPS needs.
+    let bounds = if S::DIM == 2 {
+        [[0.0, h[0]], [-1.0, top], [-0.5, 0.5]]
+    } else {
+        [[0.0, h[0]], [0.0, h[1]], [-1.0, top]]
+    };
+    let mut data = DataFile::from_particles(&particles, bounds);
     let atom_id = u64::from(id) + 1;
     for a in &mut data.atoms {
         if a.id == atom_id {
@@ -425,21 +433,37 @@ pub(crate) fn lmp_found() -> bool {
         .is_ok_and(|o| o.status.success())
 }
 
-/// The LAMMPS comparison as a Markdown section.
-pub fn compare(quick: bool, repeats: usize) -> Result<String, String> {
+/// A scratch folder for `flag`'s LAMMPS runs, or why there cannot be one
+/// (no `lmp` on the PATH).
+pub(crate) fn scratch(flag: &str) -> Result<std::path::PathBuf, String> {
     if !lmp_found() {
-        return Err(
-            "`--vs-lammps` needs LAMMPS's `lmp` on the PATH (Debian: apt-get install lammps)"
-                .into(),
-        );
+        return Err(format!(
+            "`--{flag}` needs LAMMPS's `lmp` on the PATH (Debian: apt-get install lammps)"
+        ));
     }
-    let dir = std::env::temp_dir().join(format!("granimpact-vs-lammps-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("granimpact-{flag}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
+    Ok(dir)
+}
+
+/// The LAMMPS comparison of `scene` ((a) against `gran/hooke`, (c) against
+/// `gran/hertz/history`) as a Markdown section.
+pub fn compare(scene: Scene, quick: bool, repeats: usize) -> Result<String, String> {
+    // The headline `Speed ratio` line is scene (c)'s; (a)'s is named apart.
+    let (style, goal, headline) = match scene {
+        Scene::Impact2d => ("gran/hooke", 3.0, "2D speed ratio"),
+        Scene::Impact3d => ("gran/hertz/history", 2.0, "Speed ratio"),
+        _ => return Err(format!("scene {} has no LAMMPS counterpart", scene.key())),
+    };
+    let dir = scratch("vs-lammps")?;
     // Alternating paired repeats: each is our run, then LAMMPS's, on the
     // same bed; the ratio reported is the median of the per-pair ratios.
     let mut pairs = Vec::with_capacity(repeats.max(1));
     for _ in 0..repeats.max(1) {
-        pairs.push(run_lammps(quick, &dir)?);
+        pairs.push(match scene {
+            Scene::Impact2d => crate::lammps_2d::run_pair(quick, &dir)?,
+            _ => run_lammps(quick, &dir)?,
+        });
     }
     let ns_of = |l: &LammpsRun, o: &crate::Measurement| {
         let ns_l = l.loop_seconds * 1e9 / (l.atoms as f64 * l.steps as f64);
@@ -481,7 +505,7 @@ pub fn compare(quick: bool, repeats: usize) -> Result<String, String> {
     );
     let _ = writeln!(
         s,
-        "| LAMMPS 29Sep2021 `gran/hertz/history` | {} | {} | {ns_l:.1} | {:.3e} | {:.4e} | {:.4e} |",
+        "| LAMMPS 29Sep2021 `{style}` | {} | {} | {ns_l:.1} | {:.3e} | {:.4e} | {:.4e} |",
         l.atoms,
         l.steps,
         1e9 / ns_l,
@@ -490,7 +514,7 @@ pub fn compare(quick: bool, repeats: usize) -> Result<String, String> {
     );
     let _ = writeln!(
         s,
-        "\n**Speed ratio (LAMMPS time / ours): {:.2}×** (goal ≥ 2× per core). F_max differs by {:+.1} %, t_max by {:+.1} % (ours relative to LAMMPS). LAMMPS's time is its `Loop time` (setup excluded); ours is the whole run including setup ({:.2} s).",
+        "\n**{headline} (LAMMPS time / ours): {:.2}×** (goal ≥ {goal}× per core). F_max differs by {:+.1} %, t_max by {:+.1} % (ours relative to LAMMPS). LAMMPS's time is its `Loop time` (setup excluded); ours is the whole run including setup ({:.2} s).",
         ns_l / ns_o,
         100.0 * (fo / l.f_max - 1.0),
         100.0 * (to / l.t_max - 1.0),
@@ -503,7 +527,10 @@ pub fn compare(quick: bool, repeats: usize) -> Result<String, String> {
             o_at_l, l_at_o, rms
         );
     }
-    Ok(format!("\n### Scene (c) side by side with LAMMPS\n\n{s}"))
+    Ok(format!(
+        "\n### Scene ({}) side by side with LAMMPS\n\n{s}",
+        scene.key()
+    ))
 }
 
 #[cfg(test)]

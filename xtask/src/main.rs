@@ -17,6 +17,7 @@ mod bench;
 mod figure_beds;
 mod figures;
 mod lammps;
+mod lammps_2d;
 mod lammps_impact;
 mod lammps_laws;
 mod laws;

@@ -219,7 +219,7 @@ pub fn time_impact<S: Space>(
     let mut m = Measurement::new(scene.title(quick), threads, rec.bodies, wall, &e, rec.dt);
     m.f_max_raw = rec.peak.map(|p| p.f_max_raw);
     m.t_max_raw = rec.peak.map(|p| p.t_max_raw);
-    if scene == Scene::Impact3d {
+    if matches!(scene, Scene::Impact2d | Scene::Impact3d) {
         m.force_series = rec.samples.iter().map(|s| s.force).collect();
     }
     Ok(m)

@@ -131,7 +131,7 @@ pub struct BenchArgs {
     /// The 3D scenes on the tiled bed.
     #[arg(long)]
     tiled_3d: bool,
-    /// Run scene (c) in LAMMPS too (needs `lmp`).
+    /// Run scenes (a) and (c), where chosen, in LAMMPS too (needs `lmp`).
     #[arg(long)]
     vs_lammps: bool,
     /// Time to F_max on the 100,000-sphere bed, ours with the active region
@@ -281,7 +281,12 @@ pub fn bench(args: &BenchArgs, line: String) -> Result<(), String> {
         report.push_str(&table_rows(&srows));
     }
     if o.vs_lammps {
-        report.push_str(&lammps::compare(o.quick, o.repeats)?);
+        // Each chosen scene with a LAMMPS counterpart: (a) and (c).
+        for scene in [Scene::Impact2d, Scene::Impact3d] {
+            if o.scenes.contains(&scene) {
+                report.push_str(&lammps::compare(scene, o.quick, o.repeats)?);
+            }
+        }
     }
     if o.time_to_answer {
         report.push_str(&crate::answer::compare(o.quick, o.repeats)?);
