@@ -293,16 +293,7 @@ pub fn run(root: &Path, opts: &Options) -> Result<(), String> {
                 full.wall_seconds
             );
             let phases = |r: &ImpactRecord| {
-                let t = r.engine.times;
-                format!(
-                    "pair {:.2} s, neighbour {:.2} s ({} rebuilds, {} rows kept), kick {:.2} s, drift {:.2} s",
-                    t.pair.as_secs_f64(),
-                    t.neighbor.as_secs_f64(),
-                    r.engine.rebuilds,
-                    r.engine.kept_rows,
-                    t.kick.as_secs_f64(),
-                    t.drift.as_secs_f64()
-                )
+                experiment::phases::split(r).unwrap_or_else(|| "no phase timers built in".into())
             };
             eprintln!("[active]   full: {}", phases(&full));
             for &eps in tolerances {

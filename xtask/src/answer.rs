@@ -50,19 +50,9 @@ fn f_max(r: &ImpactRecord) -> Result<f64, String> {
         .ok_or_else(|| "the intruder never touched a grain".to_string())
 }
 
-/// The engine's phase split of a run, and the rest of its wall time (the
-/// per-step record, the stop rule, the set-up).
+/// The engine's phase split of a run, and the rest of its wall time.
 fn phases(r: &ImpactRecord) -> String {
-    let t = r.engine.times;
-    let rest = r.wall_seconds - t.total().as_secs_f64();
-    format!(
-        "pair {:.2} s, neighbour {:.2} s ({} rebuilds), kick {:.2} s, drift {:.2} s, rest {rest:.2} s",
-        t.pair.as_secs_f64(),
-        t.neighbor.as_secs_f64(),
-        r.engine.rebuilds,
-        t.kick.as_secs_f64(),
-        t.drift.as_secs_f64(),
-    )
+    experiment::phases::split(r).unwrap_or_else(|| "no phase timers built in".into())
 }
 
 fn median(mut x: Vec<f64>) -> f64 {

@@ -62,20 +62,9 @@ pub fn print_summary(rec: &ImpactRecord) {
         );
     }
     // The step's phases, when the engine was built with its timers
-    // (`dem-core/phase-timers`); the rest of the wall time is the setup
-    // (bed, first list) and the recording around the steps.
-    let t = rec.engine.times;
-    let timed = t.pair + t.neighbor + t.kick + t.drift;
-    if !timed.is_zero() {
-        say!(
-            "step phases: pair {:.2} s, neighbour {:.2} s ({} rebuilds), kick {:.2} s, drift {:.2} s; outside them {:.2} s",
-            t.pair.as_secs_f64(),
-            t.neighbor.as_secs_f64(),
-            rec.engine.rebuilds,
-            t.kick.as_secs_f64(),
-            t.drift.as_secs_f64(),
-            (rec.wall_seconds - timed.as_secs_f64()).max(0.0)
-        );
+    // (`dem-core/phase-timers`).
+    if let Some(line) = experiment::phases::split(rec) {
+        say!("step phases: {line}");
     }
     say!(
         "F_max (early stage, raw)      = {:.5e}  = {:.5e} {fu}  = {:.3} M g",

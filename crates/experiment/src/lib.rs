@@ -42,6 +42,7 @@ pub mod chart;
 pub mod error;
 pub mod fit;
 pub mod input;
+pub mod phases;
 pub mod report;
 pub mod run;
 pub mod sensitivity;
