@@ -1,10 +1,13 @@
 //! [`Contact`]: a law composed as normal law × normal damping × tangential law.
 
+use wide::f64x4;
+
 use crate::damping::{DampingInput, NormalDamping};
+use crate::lanes::{ContactLanes, ForceLanes, LANES};
 use crate::law::{ContactForce, ContactInput, ContactLaw};
 use crate::normal::NormalLaw;
 use crate::space::Space;
-use crate::tangential::{TangentialInput, TangentialLaw};
+use crate::tangential::{TangentialInput, TangentialLanes, TangentialLaw};
 
 /// A contact law built from an elastic normal law `N`, a normal damping `D`
 /// and a tangential law `T`:
@@ -52,6 +55,10 @@ where
 {
     type History = T::History;
     const TANGENTIAL: bool = T::ACTIVE;
+    /// Frictional laws: their springs' square roots and divisions are
+    /// where lanes pay; a frictionless law's arithmetic costs less than
+    /// moving its lanes in and out (`BENCHMARKS.md`).
+    const BATCHED: bool = T::ACTIVE;
 
     #[inline(always)]
     fn force(&self, c: &ContactInput<S>, history: &mut T::History) -> ContactForce<S> {
@@ -85,6 +92,51 @@ where
             S::zero()
         };
         ContactForce::new(f_n, tangential)
+    }
+
+    /// The normal law, the dashpot and the tangential law each in their
+    /// lane forms (the same operations as [`ContactLaw::force`], in the
+    /// same order).
+    #[inline(always)]
+    fn force_lanes(&self, c: &ContactLanes<S>, history: &mut [T::History; LANES]) -> ForceLanes<S> {
+        let kn = self
+            .normal
+            .secant_stiffness_lanes::<S>(c.overlap, c.pair_diameter);
+        let eta = self
+            .damping
+            .coefficient_lanes(c.overlap, c.pair_diameter, c.effective_mass, kn);
+        // v_n = v · n, summed in the order of `Space::dot`.
+        let term = |k: usize| f64x4::new(c.relative_velocity[k]) * f64x4::new(c.normal[k]);
+        let mut v_n = term(0);
+        for k in 1..S::DIM {
+            v_n += term(k);
+        }
+        let f_n = f64x4::new(kn) * f64x4::new(c.overlap) + -f64x4::new(eta) * v_n;
+        let f_n = f_n.to_array();
+        let mut out = ForceLanes::default();
+        out.normal[..c.len()].copy_from_slice(&f_n[..c.len()]);
+        if T::ACTIVE {
+            let input = TangentialLanes {
+                len: c.len(),
+                normal: c.normal,
+                relative_velocity: c.relative_velocity,
+                normal_force: f_n,
+                normal_stiffness: kn,
+                normal_damping: eta,
+                damping_scale: self.damping.tangential_scale_lanes(
+                    c.overlap,
+                    c.pair_diameter,
+                    c.effective_mass,
+                    kn,
+                ),
+                overlap: c.overlap,
+                pair_diameter: c.pair_diameter,
+                effective_mass: c.effective_mass,
+                dt: c.dt,
+            };
+            out.tangential = self.tangential.force_lanes(&input, history);
+        }
+        out
     }
 
     #[inline(always)]

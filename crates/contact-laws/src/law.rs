@@ -1,6 +1,7 @@
 //! The [`ContactLaw`] plugin trait.
 
 use crate::kind::Kind;
+use crate::lanes::{ContactLanes, ForceLanes, LANES};
 use crate::space::Space;
 
 /// What a law sees of one contact, in the frame of body `i` (body `j` feels
@@ -121,8 +122,31 @@ pub trait ContactLaw<S: Space>: Send + Sync {
     /// of a kind `>= KINDS`.
     const KINDS: usize = 1;
 
+    /// Whether the engine should evaluate this law's touching pairs in
+    /// lanes ([`ContactLaw::force_lanes`], an owner's pairs four at a time)
+    /// rather than one at a time. Off by default: it pays only where the
+    /// lane form is faster than the scalar one (`BENCHMARKS.md`, "Contact
+    /// kernels in lanes"). The result is the same either way.
+    const BATCHED: bool = false;
+
     /// The force on body `i` for one contact, updating `history`.
     fn force(&self, contact: &ContactInput<S>, history: &mut Self::History) -> ContactForce<S>;
+
+    /// [`ContactLaw::force`] for the live lanes of `contacts` at once
+    /// (lane `l` updating `history[l]`), zero force in the padding lanes,
+    /// whose history stays as it was. It must give what `force` gives,
+    /// lane by lane. The default calls `force` per live lane
+    /// ([`crate::lanes::force_each_lane`]), so a law that gives only
+    /// `force` works unchanged; [`crate::Contact`] evaluates its normal law
+    /// and dashpot in SIMD lanes.
+    #[inline(always)]
+    fn force_lanes(
+        &self,
+        contacts: &ContactLanes<S>,
+        history: &mut [Self::History; LANES],
+    ) -> ForceLanes<S> {
+        crate::lanes::force_each_lane(self, contacts, history)
+    }
 
     /// The branch length at which a body of radius `radius` brings its spin
     /// into the contact's relative velocity, `v_i + ω_i × (−a_i n) − …`:

@@ -20,6 +20,11 @@
 //! the concrete type; [`lammps`] maps each law to the LAMMPS command that
 //! gives the same forces.
 //!
+//! [`ContactLaw::force_lanes`] evaluates [`LANES`] contacts at once from
+//! structure-of-arrays inputs ([`ContactLanes`]); the built-in parts give
+//! SIMD lane forms with the same bits as their scalar forms, and a law that
+//! gives only `force` gets a default that loops it ([`lanes`]).
+//!
 //! Force forms (DESIGN.md §3): with pair diameter `d = 2 d_i d_j/(d_i+d_j)`,
 //! $f_n = K d (\delta/d)^\alpha$ in 2D and $f_n = E^* d^2 (\delta/d)^\alpha$ in 3D.
 //!
@@ -49,6 +54,7 @@ pub mod error;
 pub mod history;
 pub mod kind;
 pub mod lammps;
+pub mod lanes;
 pub mod law;
 pub mod normal;
 pub mod pair;
@@ -66,19 +72,20 @@ pub use damping::{
 pub use error::ParameterError;
 pub use history::HistoryValues;
 pub use kind::Kind;
+pub use lanes::{ContactLanes, ForceLanes, LANES};
 pub use law::{ContactForce, ContactInput, ContactLaw};
 pub use normal::{Hertzian, Hookean, NormalLaw, PowerLaw};
 pub use pair::{
-    PairForces, PairState, WallForces, WallState, effective_mass, pair_diameter, pair_forces,
-    wall_forces,
+    PairContact, PairForces, PairState, WallForces, WallState, effective_mass, pair_contact,
+    pair_diameter, pair_forces, wall_forces,
 };
 pub use rolling::{RollingHistory, RollingResistance, WithRolling};
 pub use space::{Angular, Dim2, Dim3, Linear, Space, Vec2, Vec3, Vector};
 pub use spec::{DampingForm, LawSpec, LawVisitor, NormalKind, TangentialForm};
 pub use table::PairTable;
 pub use tangential::{
-    Convention, CundallStrack, Frictionless, Mindlin, TangentialInput, TangentialLaw,
-    TangentialSpring,
+    Convention, CundallStrack, Frictionless, Mindlin, TangentialInput, TangentialLanes,
+    TangentialLaw, TangentialSpring,
 };
 
 /// Frictionless Hookean grains with viscous normal damping (the paper's 2D law).

@@ -12,7 +12,10 @@
 //! Hertzian. The stored elastic energy is $\int_0^\delta f\,d\delta' =
 //! f_n \delta/(\alpha+1)$.
 
+use wide::f64x4;
+
 use crate::error::{ParameterError, positive};
+use crate::lanes::{Lanes, each};
 use crate::space::Space;
 
 /// An elastic normal force law `f_n(δ, d_ij)`.
@@ -22,6 +25,14 @@ pub trait NormalLaw: Copy + core::fmt::Debug + Send + Sync + 'static {
     /// Secant stiffness `f_n/δ` at overlap `δ > 0`: the scale for the
     /// tangential spring (LAMMPS's `kn·sqrt(δ R)` convention for Hertz).
     fn secant_stiffness<S: Space>(&self, overlap: f64, pair_diameter: f64) -> f64;
+    /// [`NormalLaw::secant_stiffness`] of each lane, with the same bits
+    /// (see [`crate::lanes`]); the default calls it lane by lane.
+    #[inline(always)]
+    fn secant_stiffness_lanes<S: Space>(&self, overlap: Lanes, pair_diameter: Lanes) -> Lanes {
+        each(overlap, |l, x| {
+            self.secant_stiffness::<S>(x, pair_diameter[l])
+        })
+    }
     /// Stored elastic energy `∫₀^δ f_n dδ'`.
     fn energy<S: Space>(&self, overlap: f64, pair_diameter: f64) -> f64;
     /// The force exponent `α`.
@@ -34,6 +45,16 @@ pub trait NormalLaw: Copy + core::fmt::Debug + Send + Sync + 'static {
 #[inline(always)]
 fn dimension_factor<S: Space>(d: f64) -> f64 {
     if S::DIM == 2 { 1.0 } else { d }
+}
+
+/// [`dimension_factor`] of each lane.
+#[inline(always)]
+fn dimension_factor_lanes<S: Space>(d: Lanes) -> f64x4 {
+    if S::DIM == 2 {
+        f64x4::splat(1.0)
+    } else {
+        f64x4::new(d)
+    }
 }
 
 /// Linear spring, `α = 1`: `f = K δ` in 2D, `f = E* d_ij δ` in 3D.
@@ -66,6 +87,10 @@ impl NormalLaw for Hookean {
     #[inline(always)]
     fn secant_stiffness<S: Space>(&self, _overlap: f64, pair_diameter: f64) -> f64 {
         self.spring_constant::<S>(pair_diameter)
+    }
+    #[inline(always)]
+    fn secant_stiffness_lanes<S: Space>(&self, _overlap: Lanes, pair_diameter: Lanes) -> Lanes {
+        (f64x4::splat(self.modulus) * dimension_factor_lanes::<S>(pair_diameter)).to_array()
     }
     #[inline(always)]
     fn energy<S: Space>(&self, overlap: f64, pair_diameter: f64) -> f64 {
@@ -103,6 +128,14 @@ impl NormalLaw for Hertzian {
     #[inline(always)]
     fn secant_stiffness<S: Space>(&self, overlap: f64, pair_diameter: f64) -> f64 {
         self.modulus * dimension_factor::<S>(pair_diameter) * (overlap / pair_diameter).sqrt()
+    }
+    #[inline(always)]
+    fn secant_stiffness_lanes<S: Space>(&self, overlap: Lanes, pair_diameter: Lanes) -> Lanes {
+        let d = f64x4::new(pair_diameter);
+        (f64x4::splat(self.modulus)
+            * dimension_factor_lanes::<S>(pair_diameter)
+            * (f64x4::new(overlap) / d).sqrt())
+        .to_array()
     }
     #[inline(always)]
     fn energy<S: Space>(&self, overlap: f64, pair_diameter: f64) -> f64 {

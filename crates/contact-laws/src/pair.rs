@@ -9,7 +9,7 @@
 //! the law follows LAMMPS's convention.
 
 use crate::kind::Kind;
-use crate::law::{ContactInput, ContactLaw};
+use crate::law::{ContactForce, ContactInput, ContactLaw};
 use crate::space::Space;
 
 /// The kinematic state of two bodies `i`, `j` that may touch.
@@ -79,6 +79,31 @@ pub fn pair_forces<S: Space, L: ContactLaw<S>>(
     dt: f64,
     history: &mut L::History,
 ) -> Option<PairForces<S>> {
+    let contact = pair_contact(law, state, dt)?;
+    let f = law.force(&contact.input, history);
+    Some(contact.forces_of::<L>(&f))
+}
+
+/// A touching pair's [`ContactInput`] and the branch lengths its torques
+/// act at: the first half of [`pair_forces`], for a caller that evaluates
+/// the law elsewhere (in lanes, [`ContactLaw::force_lanes`]) and then
+/// finishes with [`PairContact::forces_of`].
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct PairContact<S: Space> {
+    /// What the law sees.
+    pub input: ContactInput<S>,
+    /// Branch lengths `a_i = r_i − δ/2`, `a_j = r_j − δ/2`.
+    pub levers: [f64; 2],
+}
+
+/// The contact of `state`, or `None` when the bodies do not overlap (see
+/// [`pair_forces`]).
+#[inline(always)]
+pub fn pair_contact<S: Space, L: ContactLaw<S>>(
+    law: &L,
+    state: &PairState<S>,
+    dt: f64,
+) -> Option<PairContact<S>> {
     let [ri, rj] = state.radii;
     let sum = ri + rj;
     let dist_sq = S::norm_squared(&state.separation);
@@ -108,38 +133,51 @@ pub fn pair_forces<S: Space, L: ContactLaw<S>>(
             relative_spin = wi - wj;
         }
     }
-    let input = ContactInput {
-        overlap,
-        normal,
-        relative_velocity,
-        relative_spin,
-        pair_diameter: pair_diameter(ri, rj),
-        effective_mass: state.effective_mass,
-        radii: [ri, rj],
-        kinds: state.kinds,
-        dt,
-    };
-    let f = law.force(&input, history);
-    let force = f.total(&normal);
-    let (torque_i, torque_j) = if L::TANGENTIAL {
-        // τ_i = (−a_i n) × F, τ_j = (a_j n) × (−F): only f_t contributes;
-        // a pure torque (rolling) acts on i and, reversed, on j.
-        let m = S::moment(&normal, &f.tangential);
-        let (ti, tj) = (m * (-ai), m * (-aj));
-        if L::TORQUE {
-            (ti + f.torque, tj - f.torque)
-        } else {
-            (ti, tj)
-        }
-    } else {
-        (S::zero_angular(), S::zero_angular())
-    };
-    Some(PairForces {
-        force,
-        torque_i,
-        torque_j,
-        overlap,
+    Some(PairContact {
+        input: ContactInput {
+            overlap,
+            normal,
+            relative_velocity,
+            relative_spin,
+            pair_diameter: pair_diameter(ri, rj),
+            effective_mass: state.effective_mass,
+            radii: [ri, rj],
+            kinds: state.kinds,
+            dt,
+        },
+        levers: [ai, aj],
     })
+}
+
+impl<S: Space> PairContact<S> {
+    /// The forces and torques on the pair from the law's force `f` on `i`:
+    /// the second half of [`pair_forces`]. `L` is the law that gave `f`
+    /// (its `TANGENTIAL` and `TORQUE` say which parts to read).
+    #[inline(always)]
+    pub fn forces_of<L: ContactLaw<S>>(&self, f: &ContactForce<S>) -> PairForces<S> {
+        let normal = self.input.normal;
+        let [ai, aj] = self.levers;
+        let force = f.total(&normal);
+        let (torque_i, torque_j) = if L::TANGENTIAL {
+            // τ_i = (−a_i n) × F, τ_j = (a_j n) × (−F): only f_t contributes;
+            // a pure torque (rolling) acts on i and, reversed, on j.
+            let m = S::moment(&normal, &f.tangential);
+            let (ti, tj) = (m * (-ai), m * (-aj));
+            if L::TORQUE {
+                (ti + f.torque, tj - f.torque)
+            } else {
+                (ti, tj)
+            }
+        } else {
+            (S::zero_angular(), S::zero_angular())
+        };
+        PairForces {
+            force,
+            torque_i,
+            torque_j,
+            overlap: self.input.overlap,
+        }
+    }
 }
 
 /// Forces and torque on a body touching a fixed wall.

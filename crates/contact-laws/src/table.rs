@@ -6,6 +6,7 @@
 //! for laws whose [`crate::ContactLaw::KINDS`] is above 1.
 
 use crate::kind::Kind;
+use crate::lanes::{ContactLanes, ForceLanes, LANES};
 use crate::law::{ContactForce, ContactInput, ContactLaw};
 use crate::space::Space;
 
@@ -75,6 +76,25 @@ impl<S: Space, L: ContactLaw<S> + Copy, const N: usize> ContactLaw<S> for PairTa
     fn force(&self, contact: &ContactInput<S>, history: &mut Self::History) -> ContactForce<S> {
         let [a, b] = contact.kinds;
         self.law(a, b).force(contact, history)
+    }
+
+    const BATCHED: bool = L::BATCHED;
+
+    /// The entry's lane form when every live lane has the first lane's
+    /// kinds (one owner's row in the engine, nearly always), else lane by
+    /// lane.
+    #[inline(always)]
+    fn force_lanes(
+        &self,
+        c: &ContactLanes<S>,
+        history: &mut [Self::History; LANES],
+    ) -> ForceLanes<S> {
+        let (a, b) = (c.kinds[0][0], c.kinds[1][0]);
+        if (1..c.len()).all(|l| c.kinds[0][l] == a && c.kinds[1][l] == b) {
+            self.law(a, b).force_lanes(c, history)
+        } else {
+            crate::lanes::force_each_lane(self, c, history)
+        }
     }
 
     #[inline(always)]

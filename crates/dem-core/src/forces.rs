@@ -9,7 +9,8 @@
 //! per pair.
 
 use contact_laws::{
-    ContactLaw, Kind, PairState, Space, WallState, effective_mass, pair_forces, wall_forces,
+    ContactLaw, Kind, PairForces, PairState, Space, WallState, effective_mass, pair_contact,
+    pair_forces, wall_forces,
 };
 use rayon::prelude::*;
 
@@ -17,6 +18,7 @@ use crate::active::{FROZEN, Movers};
 use crate::colour::{Window, windows};
 use crate::domain::{Periods, Wall};
 use crate::neighbor::NeighborList;
+use crate::pair_batch::PairBatch;
 
 /// Largest overlap relative to the smaller diameter in a pass.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -185,7 +187,28 @@ fn owner_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool, const ACTIVE: bo
     };
     let mut fi = S::zero();
     let mut ti = S::zero_angular();
-    for (h, &j) in history.iter_mut().zip(partners) {
+    // Adds one pair's forces: onto `i`, the reaction onto `j`, and the
+    // overlap into the peak.
+    let mut add = |j: usize, p: PairForces<S>| {
+        fi += p.force;
+        force.add(j, -p.force);
+        if rot {
+            ti += p.torque_i;
+            torque.add(j, p.torque_j);
+        }
+        let ratio = p.overlap / (2.0 * ri.min(state.radius[j]));
+        if ratio > peak.ratio {
+            *peak = OverlapPeak {
+                ratio,
+                i,
+                j: Some(j),
+            };
+        }
+    };
+    // A law evaluated in lanes: touching pairs wait in `batch`, and their
+    // forces are added in list order all the same.
+    let mut batch = PairBatch::<S, L>::new();
+    for (k, &j) in partners.iter().enumerate() {
         let j = j as usize;
         if ACTIVE {
             let moving_j = state.mobility[j] != FROZEN;
@@ -211,7 +234,7 @@ fn owner_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool, const ACTIVE: bo
         // velocity, spin and mass (the pass waits on those loads).
         let reach = ri + rj;
         if S::norm_squared(&d) >= reach * reach {
-            *h = L::History::default();
+            history[k] = L::History::default();
             continue;
         }
         let pair = PairState {
@@ -233,25 +256,24 @@ fn owner_pass<S: Space, L: ContactLaw<S>, const PERIODIC: bool, const ACTIVE: bo
                 },
             ],
         };
-        match pair_forces(law, &pair, dt, h) {
-            Some(p) => {
-                fi += p.force;
-                force.add(j, -p.force);
-                if rot {
-                    ti += p.torque_i;
-                    torque.add(j, p.torque_j);
+        if L::BATCHED {
+            match pair_contact(law, &pair, dt) {
+                Some(c) => {
+                    if batch.push(k, j, &c, history[k]) {
+                        batch.flush(law, history, &mut add);
+                    }
                 }
-                let ratio = p.overlap / (2.0 * ri.min(rj));
-                if ratio > peak.ratio {
-                    *peak = OverlapPeak {
-                        ratio,
-                        i,
-                        j: Some(j),
-                    };
-                }
+                None => history[k] = L::History::default(),
             }
-            None => *h = L::History::default(),
+        } else {
+            match pair_forces(law, &pair, dt, &mut history[k]) {
+                Some(p) => add(j, p),
+                None => history[k] = L::History::default(),
+            }
         }
+    }
+    if L::BATCHED {
+        batch.flush(law, history, &mut add);
     }
     // A frozen body's walls are as they were.
     let wall_ids = if moving_i { wall_ids } else { &[] };

@@ -64,6 +64,7 @@ pub mod integrator;
 pub mod io;
 pub mod memory;
 mod neighbor;
+mod pair_batch;
 pub mod parallel;
 pub mod particles;
 pub mod simulation;

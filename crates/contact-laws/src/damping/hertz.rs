@@ -1,7 +1,10 @@
 //! [`HertzViscous`]: the dashpot of LAMMPS's `gran/hertz/history`.
 
+use wide::f64x4;
+
 use super::{DampingInput, NormalDamping, collision};
 use crate::error::{ParameterError, non_negative};
+use crate::lanes::Lanes;
 use crate::normal::NormalLaw;
 use crate::space::Space;
 
@@ -74,7 +77,28 @@ impl NormalDamping for HertzViscous {
         self.gamma_n * c.effective_mass * contact_radius(c)
     }
     #[inline(always)]
+    fn coefficient_lanes(
+        &self,
+        overlap: Lanes,
+        pair_diameter: Lanes,
+        effective_mass: Lanes,
+        _: Lanes,
+    ) -> Lanes {
+        let a = f64x4::splat(0.5) * (f64x4::new(overlap) * f64x4::new(pair_diameter)).sqrt();
+        (f64x4::splat(self.gamma_n) * f64x4::new(effective_mass) * a).to_array()
+    }
+    #[inline(always)]
     fn tangential_scale(&self, c: &DampingInput) -> f64 {
         contact_radius(c)
+    }
+    #[inline(always)]
+    fn tangential_scale_lanes(
+        &self,
+        overlap: Lanes,
+        pair_diameter: Lanes,
+        _: Lanes,
+        _: Lanes,
+    ) -> Lanes {
+        (f64x4::splat(0.5) * (f64x4::new(overlap) * f64x4::new(pair_diameter)).sqrt()).to_array()
     }
 }

@@ -36,7 +36,10 @@ pub use collision::{CollisionOutcome, binary_collision, collision_restitution};
 pub use hertz::HertzViscous;
 pub use restitution::RestitutionDashpot;
 
+use wide::f64x4;
+
 use crate::error::{ParameterError, non_negative};
+use crate::lanes::{LANES, Lanes, each};
 use crate::normal::{Hookean, NormalLaw};
 use crate::space::Space;
 
@@ -58,12 +61,55 @@ pub trait NormalDamping: Copy + core::fmt::Debug + Send + Sync + 'static {
     /// The dashpot coefficient `η_n ≥ 0` (force per unit normal velocity).
     fn coefficient(&self, contact: &DampingInput) -> f64;
 
+    /// [`NormalDamping::coefficient`] of each lane, from the lanes'
+    /// overlaps, pair diameters, effective masses and secant stiffnesses,
+    /// with the same bits (see [`crate::lanes`]); the default calls it lane
+    /// by lane.
+    #[inline(always)]
+    fn coefficient_lanes(
+        &self,
+        overlap: Lanes,
+        pair_diameter: Lanes,
+        effective_mass: Lanes,
+        stiffness: Lanes,
+    ) -> Lanes {
+        each(overlap, |l, x| {
+            self.coefficient(&DampingInput {
+                overlap: x,
+                pair_diameter: pair_diameter[l],
+                effective_mass: effective_mass[l],
+                stiffness: stiffness[l],
+            })
+        })
+    }
+
     /// The factor this form puts on a tangential dashpot written per unit
     /// effective mass, `η_t = γ_t m_eff × scale` (1 unless said otherwise).
     #[inline(always)]
     fn tangential_scale(&self, contact: &DampingInput) -> f64 {
         let _ = contact;
         1.0
+    }
+
+    /// [`NormalDamping::tangential_scale`] of each lane (arguments as in
+    /// [`NormalDamping::coefficient_lanes`]), with the same bits; the
+    /// default calls it lane by lane.
+    #[inline(always)]
+    fn tangential_scale_lanes(
+        &self,
+        overlap: Lanes,
+        pair_diameter: Lanes,
+        effective_mass: Lanes,
+        stiffness: Lanes,
+    ) -> Lanes {
+        each(overlap, |l, x| {
+            self.tangential_scale(&DampingInput {
+                overlap: x,
+                pair_diameter: pair_diameter[l],
+                effective_mass: effective_mass[l],
+                stiffness: stiffness[l],
+            })
+        })
     }
 
     /// Damping force along `n` on body `i`, `−η_n v_n` (so `f_d v_n ≤ 0`:
@@ -83,6 +129,10 @@ impl NormalDamping for Undamped {
     fn coefficient(&self, _: &DampingInput) -> f64 {
         0.0
     }
+    #[inline(always)]
+    fn coefficient_lanes(&self, _: Lanes, _: Lanes, _: Lanes, _: Lanes) -> Lanes {
+        [0.0; LANES]
+    }
 }
 
 /// Viscous damping `f_d = −γ_n m_eff v_n` (γ_n is a rate, 1/time).
@@ -96,6 +146,10 @@ impl NormalDamping for Viscous {
     #[inline(always)]
     fn coefficient(&self, c: &DampingInput) -> f64 {
         self.gamma_n * c.effective_mass
+    }
+    #[inline(always)]
+    fn coefficient_lanes(&self, _: Lanes, _: Lanes, effective_mass: Lanes, _: Lanes) -> Lanes {
+        (f64x4::splat(self.gamma_n) * f64x4::new(effective_mass)).to_array()
     }
 }
 

@@ -4,7 +4,10 @@
 use super::{
     DampingInput, NormalDamping, binary_collision, linear_damping_ratio, restitution_in_range,
 };
+use wide::f64x4;
+
 use crate::error::{ParameterError, non_negative, positive};
+use crate::lanes::Lanes;
 use crate::normal::PowerLaw;
 use crate::space::Dim3;
 
@@ -129,5 +132,16 @@ impl NormalDamping for RestitutionDashpot {
     #[inline(always)]
     fn coefficient(&self, c: &DampingInput) -> f64 {
         self.beta * (c.effective_mass * c.stiffness).sqrt()
+    }
+    #[inline(always)]
+    fn coefficient_lanes(
+        &self,
+        _: Lanes,
+        _: Lanes,
+        effective_mass: Lanes,
+        stiffness: Lanes,
+    ) -> Lanes {
+        let ms = f64x4::new(effective_mass) * f64x4::new(stiffness);
+        (f64x4::splat(self.beta) * ms.sqrt()).to_array()
     }
 }

@@ -4,7 +4,11 @@ use super::{
     Convention, TangentialInput, TangentialLaw, TangentialSpring, capped_spring,
     lammps_capped_spring,
 };
+use wide::f64x4;
+
+use super::TangentialLanes;
 use crate::error::{ParameterError, non_negative, positive};
+use crate::lanes::{LANES, Lanes};
 use crate::space::Space;
 
 /// Hertz–Mindlin friction: a tangential spring of Mindlin's no-slip
@@ -111,6 +115,23 @@ impl<S: Space> TangentialLaw<S> for Mindlin {
                 lammps_capped_spring(c, kt, eta, self.mu * c.normal_force.abs(), history)
             }
         }
+    }
+
+    /// Our convention in lanes; LAMMPS's lane by lane.
+    #[inline(always)]
+    fn force_lanes(
+        &self,
+        c: &TangentialLanes,
+        history: &mut [TangentialSpring<S>; LANES],
+    ) -> [Lanes; 3] {
+        if self.convention == Convention::Lammps {
+            return super::lanes::force_each_lane(self, c, history);
+        }
+        let kt = f64x4::splat(4.0 * self.shear_modulus)
+            * (f64x4::new(c.overlap) * f64x4::new(c.pair_diameter)).sqrt();
+        let eta = f64x4::splat(self.damping_ratio) * f64x4::new(c.normal_damping);
+        let cap = f64x4::splat(self.mu) * f64x4::new(c.normal_force).max(f64x4::splat(0.0));
+        super::lanes::capped_spring_lanes(c, kt, eta, cap, history)
     }
 
     #[inline(always)]

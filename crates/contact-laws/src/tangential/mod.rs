@@ -29,13 +29,18 @@
 //! [`Frictionless`] keeps no history and returns zero, and it tells the engine
 //! (through [`crate::ContactLaw::TANGENTIAL`]) that no spin is needed at all.
 
+mod lanes;
 mod mindlin;
 
+pub use lanes::TangentialLanes;
 pub use mindlin::Mindlin;
 
 use serde::{Deserialize, Serialize};
 
+use wide::f64x4;
+
 use crate::error::{ParameterError, non_negative};
+use crate::lanes::{LANES, Lanes};
 use crate::space::Space;
 
 /// Whose kinematics and sliding rule a tangential law follows.
@@ -113,6 +118,18 @@ pub trait TangentialLaw<S: Space>: Copy + core::fmt::Debug + Send + Sync + 'stat
     const ACTIVE: bool;
     /// Tangential force on `i`, updating the history.
     fn force(&self, contact: &TangentialInput<S>, history: &mut Self::History) -> S::Vector;
+
+    /// [`TangentialLaw::force`] for the live lanes of `contacts` at once,
+    /// as components (`[k][l]`, zero in padding lanes, whose history stays
+    /// as it was), with the same bits; the default calls `force` per lane.
+    #[inline(always)]
+    fn force_lanes(
+        &self,
+        contacts: &TangentialLanes,
+        history: &mut [Self::History; LANES],
+    ) -> [Lanes; 3] {
+        lanes::force_each_lane(self, contacts, history)
+    }
     /// The branch length at which a body of radius `radius` brings its spin
     /// into the relative velocity (see [`crate::ContactLaw::spin_lever`]):
     /// the contact point, `r − δ/2`, unless the law follows another
@@ -287,6 +304,19 @@ impl<S: Space> TangentialLaw<S> for CundallStrack {
         let eta = self.gamma_t * c.effective_mass * c.damping_scale;
         let cap = self.mu * c.normal_force.max(0.0);
         capped_spring(c, kt, eta, cap, history)
+    }
+
+    #[inline(always)]
+    fn force_lanes(
+        &self,
+        c: &TangentialLanes,
+        history: &mut [TangentialSpring<S>; LANES],
+    ) -> [Lanes; 3] {
+        let kt = f64x4::splat(self.stiffness_ratio) * f64x4::new(c.normal_stiffness);
+        let eta =
+            f64x4::splat(self.gamma_t) * f64x4::new(c.effective_mass) * f64x4::new(c.damping_scale);
+        let cap = f64x4::splat(self.mu) * f64x4::new(c.normal_force).max(f64x4::splat(0.0));
+        lanes::capped_spring_lanes(c, kt, eta, cap, history)
     }
 
     fn energy(&self, _: f64, _: f64, normal_stiffness: f64, history: &TangentialSpring<S>) -> f64 {
