@@ -87,3 +87,61 @@ fn repeated_runs_are_identical() {
     let b = run::<Dim2, _>(law, 2, 30, 30, 300).0;
     assert!(a == b);
 }
+
+/// `law` with [`ContactLaw::BATCHED`] set, whatever the build's target: the
+/// force pass then evaluates touching pairs in lanes.
+#[derive(Clone, Copy, Debug)]
+struct Batched<L>(L);
+
+impl<S: Space, L: ContactLaw<S>> ContactLaw<S> for Batched<L> {
+    type History = L::History;
+    const TANGENTIAL: bool = L::TANGENTIAL;
+    const BATCHED: bool = true;
+    fn force(
+        &self,
+        c: &contact_laws::ContactInput<S>,
+        h: &mut L::History,
+    ) -> contact_laws::ContactForce<S> {
+        self.0.force(c, h)
+    }
+    fn force_lanes(
+        &self,
+        c: &contact_laws::ContactLanes<S>,
+        h: &mut [L::History; contact_laws::LANES],
+    ) -> contact_laws::ForceLanes<S> {
+        self.0.force_lanes(c, h)
+    }
+    fn spin_lever(&self, radius: f64, overlap: f64, kinds: [contact_laws::Kind; 2]) -> f64 {
+        self.0.spin_lever(radius, overlap, kinds)
+    }
+    fn elastic_energy(&self, overlap: f64, pair_diameter: f64, h: &L::History) -> f64 {
+        self.0.elastic_energy(overlap, pair_diameter, h)
+    }
+}
+
+#[test]
+fn pairs_in_lanes_give_the_bits_of_one_pair_at_a_time() {
+    // A frictional 3D pack and a frictionless 2D one, settled under gravity
+    // (the lattice falls its own height, so owners have several touching
+    // pairs and the order of their sums matters), each run with its law as
+    // is and batched into lanes: the same positions, velocities and forces
+    // bit for bit, at 1 and 2 threads.
+    let law3 = Contact::new(
+        Hertzian::new(1.0e4).unwrap(),
+        Viscous::new(5.0).unwrap(),
+        CundallStrack::with_parameters(0.5, 2.0 / 7.0, 2.0).unwrap(),
+    );
+    let law2 = Contact::new(
+        Hookean::new(785.0).unwrap(),
+        Viscous::new(5.0).unwrap(),
+        Frictionless,
+    );
+    for threads in [1, 2] {
+        let plain = run::<Dim3, _>(law3, threads, 8, 6, 3000);
+        let lanes = run::<Dim3, _>(Batched(law3), threads, 8, 6, 3000);
+        assert_eq!(plain, lanes, "3D at {threads} thread(s)");
+        let plain = run::<Dim2, _>(law2, threads, 24, 12, 3000);
+        let lanes = run::<Dim2, _>(Batched(law2), threads, 24, 12, 3000);
+        assert_eq!(plain, lanes, "2D at {threads} thread(s)");
+    }
+}
