@@ -4,8 +4,9 @@
 //! dimensionless groups, this crate's runner and run summary, and
 //! `Cargo.lock`). A change to tests, the CLI, the fits, the charts or the
 //! report keeps the version, so finished runs stay reusable; a change to the
-//! engine, committed or not, gives a new one. No git is needed, so a source
-//! tarball gets the same version as its checkout.
+//! engine, committed or not, gives a new one, and so does a build for
+//! another target CPU. No git is needed, so a source tarball gets the same
+//! version as its checkout.
 
 use std::path::{Path, PathBuf};
 
@@ -62,6 +63,17 @@ fn main() {
             fnv(&mut hash, &std::fs::read(&f).unwrap_or_default());
             seen += 1;
         }
+    }
+    // Code generation can change the bits: built with `-C
+    // target-cpu=x86-64-v3`, scene (c) gave an F_max 5e-15 away from the
+    // default build's. A build given a target CPU or features therefore
+    // hashes its target features too, so that its runs are stored apart
+    // from the default build's; a default build keeps its version.
+    println!("cargo:rerun-if-env-changed=CARGO_ENCODED_RUSTFLAGS");
+    let flags = std::env::var("CARGO_ENCODED_RUSTFLAGS").unwrap_or_default();
+    if flags.contains("target-cpu") || flags.contains("target-feature") {
+        let features = std::env::var("CARGO_CFG_TARGET_FEATURE").unwrap_or_default();
+        fnv(&mut hash, features.as_bytes());
     }
     let version = env!("CARGO_PKG_VERSION");
     // Outside the workspace (a published crate) only this crate's runner is
