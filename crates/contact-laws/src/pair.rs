@@ -1,5 +1,5 @@
 //! Contact geometry: from two bodies (or a body and a wall) to a
-//! [`ContactInput`], and from a [`ContactForce`](crate::ContactForce) back to forces and torques.
+//! [`ContactInput`], and from a [`ContactForce`] back to forces and torques.
 //!
 //! The contact point sits in the middle of the overlap, at a branch length
 //! `a_i = r_i − δ/2` from the centre of `i` (and `a_j = r_j − δ/2`), so that
