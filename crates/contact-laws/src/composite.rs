@@ -55,13 +55,11 @@ where
 {
     type History = T::History;
     const TANGENTIAL: bool = T::ACTIVE;
-    /// Frictional laws in builds with AVX2 (e.g. `-C target-cpu=native`):
-    /// there their springs' square roots and divisions run 1.4–2.4× faster
-    /// in lanes. On the default x86-64 target (SSE2, two lanes at a time)
-    /// batching made scene (c) 8 % slower, and a frictionless law's
-    /// arithmetic costs less than moving its lanes in and out on any
-    /// target (`BENCHMARKS.md`, "Contact kernels in lanes").
-    const BATCHED: bool = T::ACTIVE && cfg!(target_feature = "avx2");
+    /// Not batched: in the force pass the batch's gather and scatter cost
+    /// more than its lanes save (scene (c) 8 % slower on the default
+    /// target, and an AVX2 build that batched was slower than the default
+    /// build; `BENCHMARKS.md`, "Contact kernels in lanes").
+    const BATCHED: bool = false;
 
     #[inline(always)]
     fn force(&self, c: &ContactInput<S>, history: &mut T::History) -> ContactForce<S> {
