@@ -113,6 +113,26 @@ pub(crate) struct LammpsRun {
     pub(crate) forces: Vec<f64>,
 }
 
+impl LammpsRun {
+    /// Runs the input written in `dir` and reads back its loop time and the
+    /// intruder's grain force `f + weight` at each step of `dt`.
+    pub(crate) fn run(dir: &Path, weight: f64, dt: f64) -> Result<Self, String> {
+        let log = run_lmp(dir)?;
+        let (loop_seconds, steps, atoms) =
+            parse_log(&log).ok_or("no \"Loop time\" line in the LAMMPS log")?;
+        let forces = read_forces(dir)?;
+        let (f_max, t_max) = peak(&forces, weight, dt);
+        Ok(Self {
+            loop_seconds,
+            steps,
+            atoms,
+            f_max,
+            t_max,
+            forces: forces.iter().map(|f| f + weight).collect(),
+        })
+    }
+}
+
 /// How the two F(t) curves compare, each taken from its own first contact
 /// (first step with F > 0), step by step: each code's force at the other's
 /// peak time over its own peak (near 1 when a curve has a flat top or two
@@ -247,7 +267,7 @@ fix record all print 1 \"${{fz}}\" file force.txt screen no
 thermo 500
 run {steps}
 ",
-            head = input_head(what, spec.skin),
+            head = input_head(what, spec.skin, 3),
             g = spec.bed.gravity,
         );
         std::fs::write(dir.join("in.impact"), &input).map_err(|e| e.to_string())?;
@@ -307,28 +327,10 @@ fn run_lammps(quick: bool, dir: &Path) -> Result<(LammpsRun, crate::Measurement,
         dt,
         steps,
     )?;
-    let mass = spec.intruder_mass();
-    let log = run_lmp(dir)?;
-    let (loop_seconds, lsteps, atoms) =
-        parse_log(&log).ok_or("no \"Loop time\" line in the LAMMPS log")?;
-    let forces = read_forces(dir)?;
-    let weight = mass * spec.bed.gravity;
-    let (f_max, t_max) = peak(&forces, weight, dt);
-    let forces: Vec<f64> = forces.iter().map(|f| f + weight).collect();
+    let run = LammpsRun::run(dir, spec.intruder_mass() * spec.bed.gravity, dt)?;
     let mut notes = matched.notes(dt, steps, dir);
     notes.push_str(&matched.restitution_note(&spec.bed.law));
-    Ok((
-        LammpsRun {
-            loop_seconds,
-            steps: lsteps,
-            atoms,
-            f_max,
-            t_max,
-            forces,
-        },
-        ours,
-        notes,
-    ))
+    Ok((run, ours, notes))
 }
 
 /// Writes `dir/bed.data`: the bed's grains and the intruder of `spec` (atom
@@ -376,16 +378,18 @@ pub(crate) fn write_impact_data<S: Space>(
     Ok(atom_id)
 }
 
-/// The opening lines of an impact input: a 3D box with periodic sides, the
-/// bed and intruder read from `bed.data`, neighbour lists for a 10:1 size
-/// ratio with `skin`.
-pub(crate) fn input_head(what: &str, skin: f64) -> String {
+/// The opening lines of an impact input in `dim` dimensions: a box with
+/// periodic sides (2D: x across, y up, z the thin periodic axis LAMMPS
+/// needs), the bed and intruder read from `bed.data`, neighbour lists for a
+/// 10:1 size ratio with `skin`.
+pub(crate) fn input_head(what: &str, skin: f64, dim: usize) -> String {
+    let boundary = if dim == 2 { "p fm p" } else { "p p fm" };
     format!(
         "# granimpact {what}
 units lj
 atom_style sphere
-dimension 3
-boundary p p fm
+dimension {dim}
+boundary {boundary}
 atom_modify map array
 neighbor {skin} multi
 comm_modify mode multi vel yes

@@ -17,7 +17,7 @@ use bed_prep::BedCache;
 use contact_laws::Dim2;
 use dem_core::Parallelism;
 
-use crate::lammps::{LammpsRun, parse_log, peak, read_forces, run_lmp, write_impact_data};
+use crate::lammps::{LammpsRun, input_head, write_impact_data};
 use crate::scenes::{Scene, impact_scene};
 
 /// The LAMMPS input for scene (a): the bed and intruder of `bed.data`, the
@@ -27,16 +27,7 @@ fn input(spec: &intruder::ImpactSpec, atom_id: u64, dt: f64, steps: u64) -> Stri
     let law = spec.bed.law;
     let args = format!("{} 0.0 {} 0.0 0.0 0", law.modulus, law.gamma_n);
     format!(
-        "# granimpact scene (a), written by `cargo xtask bench --vs-lammps`
-units lj
-atom_style sphere
-dimension 2
-boundary p fm p
-atom_modify map array
-neighbor {skin} multi
-comm_modify mode multi vel yes
-read_data bed.data
-pair_style gran/hooke {args}
+        "{head}pair_style gran/hooke {args}
 pair_coeff * *
 neigh_modify delay 0 every 1 check yes
 fix integrate all nve/sphere
@@ -49,7 +40,11 @@ fix record all print 1 \"${{fy}}\" file force.txt screen no
 thermo 1000
 run {steps}
 ",
-        skin = spec.skin,
+        head = input_head(
+            "scene (a), written by `cargo xtask bench --vs-lammps`",
+            spec.skin,
+            2
+        ),
         g = spec.bed.gravity,
     )
 }
@@ -73,29 +68,12 @@ pub(crate) fn run_pair(
     let atom_id = write_impact_data(&spec, &bed, dir)?;
     std::fs::write(dir.join("in.impact"), input(&spec, atom_id, dt, steps))
         .map_err(|e| e.to_string())?;
-    let log = run_lmp(dir)?;
-    let (loop_seconds, lsteps, atoms) =
-        parse_log(&log).ok_or("no \"Loop time\" line in the LAMMPS log")?;
-    let forces = read_forces(dir)?;
-    let weight = spec.intruder_mass() * spec.bed.gravity;
-    let (f_max, t_max) = peak(&forces, weight, dt);
-    let forces: Vec<f64> = forces.iter().map(|f| f + weight).collect();
+    let run = LammpsRun::run(dir, spec.intruder_mass() * spec.bed.gravity, dt)?;
     let notes = format!(
         "- LAMMPS `pair_style gran/hooke {} 0 {} 0 0 0` and the floor as `fix wall/gran hooke` with the same numbers (k_n = K, γ_n ours, no friction: the law is the same, not calibrated), `dimension 2` with `fix enforce2d`, the same dt = {dt:.4e} and {steps} steps; input written to `{}`.\n",
         spec.bed.law.modulus,
         spec.bed.law.gamma_n,
         dir.join("in.impact").display()
     );
-    Ok((
-        LammpsRun {
-            loop_seconds,
-            steps: lsteps,
-            atoms,
-            f_max,
-            t_max,
-            forces,
-        },
-        ours,
-        notes,
-    ))
+    Ok((run, ours, notes))
 }

@@ -105,7 +105,11 @@ fix record all print 1 \"${{fz}}\" file force.txt screen no
 thermo 1000
 run {steps}
 ",
-        head = input_head("impact, written by `cargo xtask lammps-impact`", spec.skin),
+        head = input_head(
+            "impact, written by `cargo xtask lammps-impact`",
+            spec.skin,
+            3
+        ),
         style = pair.pair_style,
         coeff = pair.pair_coeff,
         g = spec.bed.gravity,

@@ -71,6 +71,12 @@ fn contact_radius(c: &DampingInput) -> f64 {
     0.5 * (c.overlap * c.pair_diameter).sqrt()
 }
 
+/// [`contact_radius`] of each lane.
+#[inline(always)]
+fn contact_radius_lanes(overlap: Lanes, pair_diameter: Lanes) -> f64x4 {
+    f64x4::splat(0.5) * (f64x4::new(overlap) * f64x4::new(pair_diameter)).sqrt()
+}
+
 impl NormalDamping for HertzViscous {
     #[inline(always)]
     fn coefficient(&self, c: &DampingInput) -> f64 {
@@ -84,7 +90,7 @@ impl NormalDamping for HertzViscous {
         effective_mass: Lanes,
         _: Lanes,
     ) -> Lanes {
-        let a = f64x4::splat(0.5) * (f64x4::new(overlap) * f64x4::new(pair_diameter)).sqrt();
+        let a = contact_radius_lanes(overlap, pair_diameter);
         (f64x4::splat(self.gamma_n) * f64x4::new(effective_mass) * a).to_array()
     }
     #[inline(always)]
@@ -99,6 +105,6 @@ impl NormalDamping for HertzViscous {
         _: Lanes,
         _: Lanes,
     ) -> Lanes {
-        (f64x4::splat(0.5) * (f64x4::new(overlap) * f64x4::new(pair_diameter)).sqrt()).to_array()
+        contact_radius_lanes(overlap, pair_diameter).to_array()
     }
 }

@@ -56,6 +56,25 @@ pub struct DampingInput {
     pub stiffness: f64,
 }
 
+/// `f` of each lane's [`DampingInput`] (the default lane forms).
+#[inline(always)]
+fn each_input(
+    overlap: Lanes,
+    pair_diameter: Lanes,
+    effective_mass: Lanes,
+    stiffness: Lanes,
+    f: impl Fn(&DampingInput) -> f64,
+) -> Lanes {
+    each(overlap, |l, x| {
+        f(&DampingInput {
+            overlap: x,
+            pair_diameter: pair_diameter[l],
+            effective_mass: effective_mass[l],
+            stiffness: stiffness[l],
+        })
+    })
+}
+
 /// A normal dashpot `f_d = −η_n v_n`.
 pub trait NormalDamping: Copy + core::fmt::Debug + Send + Sync + 'static {
     /// The dashpot coefficient `η_n ≥ 0` (force per unit normal velocity).
@@ -73,13 +92,8 @@ pub trait NormalDamping: Copy + core::fmt::Debug + Send + Sync + 'static {
         effective_mass: Lanes,
         stiffness: Lanes,
     ) -> Lanes {
-        each(overlap, |l, x| {
-            self.coefficient(&DampingInput {
-                overlap: x,
-                pair_diameter: pair_diameter[l],
-                effective_mass: effective_mass[l],
-                stiffness: stiffness[l],
-            })
+        each_input(overlap, pair_diameter, effective_mass, stiffness, |c| {
+            self.coefficient(c)
         })
     }
 
@@ -102,13 +116,8 @@ pub trait NormalDamping: Copy + core::fmt::Debug + Send + Sync + 'static {
         effective_mass: Lanes,
         stiffness: Lanes,
     ) -> Lanes {
-        each(overlap, |l, x| {
-            self.tangential_scale(&DampingInput {
-                overlap: x,
-                pair_diameter: pair_diameter[l],
-                effective_mass: effective_mass[l],
-                stiffness: stiffness[l],
-            })
+        each_input(overlap, pair_diameter, effective_mass, stiffness, |c| {
+            self.tangential_scale(c)
         })
     }
 

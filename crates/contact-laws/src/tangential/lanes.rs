@@ -73,6 +73,12 @@ pub(crate) fn force_each_lane<S: Space, T: TangentialLaw<S>>(
     out
 }
 
+/// The Coulomb cap `μ max(f_n, 0)` of each lane.
+#[inline(always)]
+pub(crate) fn coulomb_cap_lanes(mu: f64, normal_force: Lanes) -> f64x4 {
+    f64x4::splat(mu) * f64x4::new(normal_force).max(f64x4::splat(0.0))
+}
+
 /// `Σ_k a_k b_k` over the first `dim` components, in the order of
 /// [`Space::dot`].
 #[inline(always)]

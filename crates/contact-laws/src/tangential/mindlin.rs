@@ -130,7 +130,7 @@ impl<S: Space> TangentialLaw<S> for Mindlin {
         let kt = f64x4::splat(4.0 * self.shear_modulus)
             * (f64x4::new(c.overlap) * f64x4::new(c.pair_diameter)).sqrt();
         let eta = f64x4::splat(self.damping_ratio) * f64x4::new(c.normal_damping);
-        let cap = f64x4::splat(self.mu) * f64x4::new(c.normal_force).max(f64x4::splat(0.0));
+        let cap = super::lanes::coulomb_cap_lanes(self.mu, c.normal_force);
         super::lanes::capped_spring_lanes(c, kt, eta, cap, history)
     }
 

@@ -315,7 +315,7 @@ impl<S: Space> TangentialLaw<S> for CundallStrack {
         let kt = f64x4::splat(self.stiffness_ratio) * f64x4::new(c.normal_stiffness);
         let eta =
             f64x4::splat(self.gamma_t) * f64x4::new(c.effective_mass) * f64x4::new(c.damping_scale);
-        let cap = f64x4::splat(self.mu) * f64x4::new(c.normal_force).max(f64x4::splat(0.0));
+        let cap = lanes::coulomb_cap_lanes(self.mu, c.normal_force);
         lanes::capped_spring_lanes(c, kt, eta, cap, history)
     }
 
