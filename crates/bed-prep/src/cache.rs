@@ -22,16 +22,7 @@ pub fn cache_key(spec: &BedSpec) -> String {
     format!("{:016x}", fnv1a64(&bytes))
 }
 
-/// FNV-1a, 64 bits: a small, portable, specified hash for cache keys and
-/// scene hashes (not for security).
-pub fn fnv1a64(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
-}
+pub use dem_core::io::fnv1a64;
 
 /// Beds stored as `<dir>/<key>.bed` (+ `.bed.json`).
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -38,6 +38,12 @@ pub enum DemError {
         /// Stable ids of the particle(s) involved.
         ids: Vec<u32>,
     },
+    /// A checkpoint that cannot be resumed ([`crate::Simulation::resume`]).
+    #[error("checkpoint cannot be resumed: {reason}")]
+    Checkpoint {
+        /// What is wrong with it.
+        reason: String,
+    },
     /// The rayon thread pool could not be built.
     #[error("could not build a thread pool of {threads} threads: {reason}")]
     ThreadPool {

@@ -1,4 +1,5 @@
-//! Atomic file writes, shared by every crate that writes outputs.
+//! Atomic file writes and the FNV-1a checksum, shared by every crate that
+//! writes outputs.
 
 use std::io::Write;
 use std::path::Path;
@@ -38,4 +39,19 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         let _ = std::fs::remove_file(&tmp);
     }
     result
+}
+
+/// FNV-1a, 64 bits: a small, portable, specified hash for checksums, cache
+/// keys and scene hashes (not for security).
+///
+/// ```
+/// assert_eq!(dem_core::io::fnv1a64(b""), 0xcbf2_9ce4_8422_2325);
+/// ```
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
 }

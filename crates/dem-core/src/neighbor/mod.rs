@@ -69,7 +69,7 @@ pub(crate) struct NeighborList<H> {
     /// Rows kept without a search, over all rebuilds.
     pub kept_rows: u64,
     /// The grid of the last rebuild (a row may be kept only on the same grid).
-    last_grid: Option<Grid>,
+    pub last_grid: Option<Grid>,
 }
 
 impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {

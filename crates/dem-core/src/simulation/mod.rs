@@ -8,6 +8,7 @@ use crate::error::{DemError, check_positive, invalid};
 use crate::neighbor::NeighborList;
 use crate::particles::Particles;
 
+mod checkpoint;
 mod clock;
 mod config;
 mod diagnostics;

@@ -1,6 +1,7 @@
 mod active_region;
 mod brute_force;
 mod by_kind;
+mod checkpoint;
 mod collisions;
 mod custom_law;
 mod determinism;
