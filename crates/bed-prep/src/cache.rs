@@ -1,6 +1,7 @@
 //! A cache of beds keyed by a hash of their specification.
 
 use std::path::{Path, PathBuf};
+use std::time::Duration;
 
 use dem_core::{Parallelism, Space};
 
@@ -8,7 +9,8 @@ use crate::Bed;
 use crate::error::BedError;
 use crate::file::FORMAT_VERSION;
 use crate::progress::Progress;
-use crate::settle::settle;
+use crate::resume::{Checkpoints, Session};
+use crate::settle::settle_with;
 use crate::spec::BedSpec;
 
 /// The cache key of a spec: 16 hex digits of FNV-1a-64 over the bed-format
@@ -28,12 +30,37 @@ pub use dem_core::io::fnv1a64;
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct BedCache {
     dir: PathBuf,
+    checkpoints: Option<Checkpoints>,
 }
 
 impl BedCache {
     /// A cache in `dir` (created when first written).
     pub fn new(dir: impl Into<PathBuf>) -> Self {
-        Self { dir: dir.into() }
+        Self {
+            dir: dir.into(),
+            checkpoints: None,
+        }
+    }
+
+    /// The same cache, whose preparations write checkpoints `<key>.resume`
+    /// into its folder every `every` of wall time, tagged `tag` (give the
+    /// engine version), and resume from the ones a stopped preparation left
+    /// ([`crate::resume`]). The beds are the same bits either way.
+    ///
+    /// ```
+    /// use std::time::Duration;
+    /// let cache = bed_prep::BedCache::new("/tmp/beds")
+    ///     .with_checkpoints("engine 1", Duration::from_secs(600));
+    /// assert!(cache.checkpoints().is_some());
+    /// ```
+    pub fn with_checkpoints(mut self, tag: impl Into<String>, every: Duration) -> Self {
+        self.checkpoints = Some(Checkpoints::new(self.dir.clone(), tag).every(every));
+        self
+    }
+
+    /// Where and how often its preparations write checkpoints, if they do.
+    pub fn checkpoints(&self) -> Option<&Checkpoints> {
+        self.checkpoints.as_ref()
     }
 
     /// The default cache: `$GRANIMPACT_CACHE`, else `$XDG_CACHE_HOME/granimpact/beds`,
@@ -111,25 +138,28 @@ impl BedCache {
             }
             Err(e) => return Err(e),
         };
+        let session = Session::default();
+        let resuming = self.checkpoints.as_ref().map(|c| (c, &session));
+        let mut progress = progress;
         let bed = match crate::tile::parent_spec(spec) {
             // A tiled bed's parent is a bed of its own, cached too.
             Some(parent) => {
                 // (A parent file that cannot be used is made again and
                 // overwritten.)
-                let mut progress = progress;
                 let made = match self.get::<S>(&parent) {
                     Ok(Some(b)) => b,
                     _ => {
-                        let b = settle::<S>(&parent, parallelism, &mut progress)?;
+                        let b = settle_with::<S>(&parent, parallelism, &mut progress, resuming)?;
                         b.save(&self.path(&parent))?;
                         self.reread::<S>(&parent, b)?
                     }
                 };
-                crate::tile::tile_bed::<S>(&made, spec, parallelism, &mut progress)?
+                crate::tile::tile_bed_with::<S>(&made, spec, parallelism, &mut progress, resuming)?
             }
-            None => settle::<S>(spec, parallelism, progress)?,
+            None => settle_with::<S>(spec, parallelism, &mut progress, resuming)?,
         };
         bed.save(&self.path(spec))?;
+        session.remove_all();
         Ok((self.reread::<S>(spec, bed)?, origin))
     }
 

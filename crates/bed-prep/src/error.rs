@@ -49,6 +49,19 @@ pub enum BedError {
         /// What is wrong with it.
         reason: String,
     },
+    /// The preparation stopped where [`crate::Checkpoints::stop_after`]
+    /// asked, its checkpoint written: the same call resumes it.
+    #[error(
+        "bed preparation stopped as asked at step {step} ({phase:?} phase); its checkpoint {path} resumes it"
+    )]
+    Stopped {
+        /// The protocol run's step.
+        step: u64,
+        /// Its phase.
+        phase: crate::Phase,
+        /// The checkpoint.
+        path: String,
+    },
     /// An I/O error.
     #[error("{path}: {source}")]
     Io {

@@ -16,6 +16,7 @@ use crate::Bed;
 use crate::error::BedError;
 use crate::metrics::{BedMetrics, motion_numbers, speeds_by_load, static_numbers};
 use crate::progress::{Phase, Progress};
+use crate::resume::{Cursor, Entry, Resuming, Stage, Writer};
 use crate::spec::BedSpec;
 
 /// Where the protocol starts.
@@ -50,25 +51,27 @@ pub(crate) enum Start<S: Space> {
 /// Runs the protocol from `start` under the spec's law, on the concrete
 /// space: the engine's instances are compiled here once (the progress
 /// callback behind a reference), not again in every crate that makes a bed
-/// (see [`dem_core::concrete`]).
+/// (see [`dem_core::concrete`]). With `resuming`, it writes checkpoints and
+/// resumes from one ([`crate::resume`]).
 pub(crate) fn finish_with<S: Space>(
     spec: &BedSpec,
     start: Start<S>,
     parallelism: Parallelism,
     progress: &mut dyn FnMut(&Progress),
+    resuming: Resuming<'_>,
 ) -> Result<Bed<S>, BedError> {
     use dem_core::concrete::cast;
     let same = "a bed of the start's space";
     let start = match cast::<_, Start<Dim2>>(start) {
         Ok(start) => {
-            let bed = finish_2d(spec, start, parallelism, progress)?;
+            let bed = finish_2d(spec, start, parallelism, progress, resuming)?;
             return Ok(cast(bed).unwrap_or_else(|_| unreachable!("{same}")));
         }
         Err(start) => start,
     };
     match cast::<_, Start<Dim3>>(start) {
         Ok(start) => {
-            let bed = finish_3d(spec, start, parallelism, progress)?;
+            let bed = finish_3d(spec, start, parallelism, progress, resuming)?;
             Ok(cast(bed).unwrap_or_else(|_| unreachable!("{same}")))
         }
         Err(_) => Err(crate::error::invalid(
@@ -86,8 +89,9 @@ fn finish_2d(
     start: Start<Dim2>,
     parallelism: Parallelism,
     progress: &mut dyn FnMut(&Progress),
+    resuming: Resuming<'_>,
 ) -> Result<Bed<Dim2>, BedError> {
-    finish_in(spec, start, parallelism, progress)
+    finish_in(spec, start, parallelism, progress, resuming)
 }
 
 #[inline(never)]
@@ -96,8 +100,9 @@ fn finish_3d(
     start: Start<Dim3>,
     parallelism: Parallelism,
     progress: &mut dyn FnMut(&Progress),
+    resuming: Resuming<'_>,
 ) -> Result<Bed<Dim3>, BedError> {
-    finish_in(spec, start, parallelism, progress)
+    finish_in(spec, start, parallelism, progress, resuming)
 }
 
 /// Runs the protocol from `start` under the spec's law.
@@ -106,6 +111,7 @@ fn finish_in<S: Space>(
     start: Start<S>,
     parallelism: Parallelism,
     progress: &mut dyn FnMut(&Progress),
+    resuming: Resuming<'_>,
 ) -> Result<Bed<S>, BedError> {
     // Through the same two-kind table the impacts use (every entry the grain
     // law here): one set of engine instances serves both, so each law is
@@ -118,6 +124,7 @@ fn finish_in<S: Space>(
             start,
             parallelism,
             progress,
+            resuming,
         },
     )?
 }
@@ -127,12 +134,23 @@ struct Settler<'a, S: Space, F> {
     start: Start<S>,
     parallelism: Parallelism,
     progress: F,
+    resuming: Resuming<'a>,
 }
 
 impl<S: Space, F: FnMut(&Progress)> LawVisitor<S> for Settler<'_, S, F> {
     type Output = Result<Bed<S>, BedError>;
     fn visit<L: ContactLaw<S> + Copy + core::fmt::Debug + 'static>(self, law: L) -> Self::Output {
-        run_protocol::<S, L, F>(self.spec, law, self.start, self.parallelism, self.progress)
+        let writer = self
+            .resuming
+            .map(|(config, session)| Writer::new(config, self.spec, session));
+        run_protocol::<S, L, F>(
+            self.spec,
+            law,
+            self.start,
+            self.parallelism,
+            self.progress,
+            writer.as_ref(),
+        )
     }
 }
 
@@ -177,15 +195,18 @@ fn down<S: Space>(g: f64) -> S::Vector {
     S::from_fn(|k| if k + 1 == S::DIM { -g } else { 0.0 })
 }
 
-// One function on purpose (about 200 lines): the phases share one
+// One function on purpose (about 250 lines): the phases share one
 // simulation, one step budget and one set of thresholds, and run in a fixed
 // order that a reader checks against `Protocol`'s docs from top to bottom.
-fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
+// Each phase is entered through the cursor, so that a run resumed from a
+// checkpoint skips the phases before it and takes up its counters.
+fn run_protocol<S: Space, L: ContactLaw<S> + Copy, F: FnMut(&Progress)>(
     spec: &BedSpec,
     law: L,
     start: Start<S>,
     parallelism: Parallelism,
     mut progress: F,
+    writer: Option<&Writer<'_>>,
 ) -> Result<Bed<S>, BedError> {
     let (particles, domain, given, history) = match start {
         Start::Generated { particles, domain } => (particles, domain, None, None),
@@ -255,18 +276,36 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
         // stop it first.
         cfg.max_overlap_ratio = cfg.max_overlap_ratio.max(2.0 * max_overlap);
     }
-    let mut sim = match &history {
-        Some(h) => Simulation::with_history(particles, law, domain, cfg, h)?,
-        None => Simulation::new(particles, law, domain, cfg)?,
+    let resumed = match writer {
+        Some(w) => w.read::<S, L>(spec, law, parallelism)?,
+        None => None,
+    };
+    let resumed_from = resumed.as_ref().map(|(_, s)| s.step_count());
+    let (cursor, mut sim) = match resumed {
+        Some(r) => r,
+        None => {
+            let sim = match &history {
+                Some(h) => Simulation::with_history(particles, law, domain, cfg, h)?,
+                None => Simulation::new(particles, law, domain, cfg)?,
+            };
+            (Cursor::start(), sim)
+        }
     };
     let mut run = Runner {
         progress: &mut progress,
         m_mean,
         d_mean,
         speed_limit: p.speed_threshold,
-        steps: 0,
+        steps: sim.step_count(),
         budget: p.max_steps,
+        writer,
+        cursor: &cursor,
+        spec,
+        resumed_from,
     };
+    if cursor.stage.get() == Stage::Done {
+        return Ok(finished(sim, spec, run.steps, dt));
+    }
 
     // The static criterion under gravity `g`, thresholds times `factor`.
     // Rattlers are only told apart (one pass over the contacts) when some
@@ -302,56 +341,69 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
         }
     };
 
+    let streak = &cursor.streak;
     match given {
         // 1. Fall.
         None => {
             let fall_steps = (2.0 * (2.0 * top / g_prep).sqrt() / dt).ceil() as u64;
-            run.advance(&mut sim, Phase::Fall, fall_steps, g_prep, |_| false)?;
+            if run.enter(Stage::Fall) != Entry::Skip {
+                let left = fall_steps.saturating_sub(run.steps - cursor.stage_start.get());
+                run.advance(&mut sim, Phase::Fall, left, g_prep, |_| false)?;
+            }
         }
         // 0. A given bed: its overlaps, then static as it is, or relaxed.
         Some(_) if tiled => {
             // The verify phase, at once; a bed that does not pass within
             // 20 checks is relaxed below.
             let g = spec.gravity;
-            let mut streak = 0u32;
-            let mut checks = 0u32;
-            let passed = run.advance(&mut sim, Phase::Verify, u64::MAX, g, |s| {
-                if !s.step_count().is_multiple_of(50) {
-                    return false;
+            if run.enter(Stage::TiledVerify) != Entry::Skip {
+                let checks = &cursor.checks;
+                let passed = run.advance(&mut sim, Phase::Verify, u64::MAX, g, |s| {
+                    if !s.step_count().is_multiple_of(50) {
+                        return false;
+                    }
+                    checks.set(checks.get() + 1);
+                    streak.set(if holds(s, g, 1.0) {
+                        streak.get() + 1
+                    } else {
+                        0
+                    });
+                    streak.get() >= p.verify_checks || checks.get() >= 20
+                })? && streak.get() >= p.verify_checks;
+                if passed {
+                    return run.finish(sim, dt);
                 }
-                checks += 1;
-                streak = if holds(s, g, 1.0) { streak + 1 } else { 0 };
-                streak >= p.verify_checks || checks >= 20
-            })? && streak >= p.verify_checks;
-            if passed {
-                return Ok(finished(sim, spec, run.steps, dt));
             }
         }
         Some((max_overlap, relax, as_is)) => {
-            check_overlaps(&sim, max_overlap)?;
-            if as_is || holds(&sim, spec.gravity, 1.0) {
-                return Ok(finished(sim, spec, 0, dt));
-            }
-            if !relax {
-                return Err(not_settled(&sim, 0, false));
+            if cursor.stage.get() == Stage::Start {
+                check_overlaps(&sim, max_overlap)?;
+                if as_is || holds(&sim, spec.gravity, 1.0) {
+                    return Ok(finished(sim, spec, 0, dt));
+                }
+                if !relax {
+                    return Err(not_settled(&sim, 0, false));
+                }
             }
         }
     }
 
     // 2. Damp.
-    sim.set_drag(p.drag / t_g(g_prep))?;
-    run.advance(&mut sim, Phase::Damp, u64::MAX, g_prep, |s| {
-        s.step_count().is_multiple_of(50) && holds(s, g_prep, p.damp_factor)
-    })?;
+    if run.enter(Stage::Damp) != Entry::Skip {
+        sim.set_drag(p.drag / t_g(g_prep))?;
+        run.advance(&mut sim, Phase::Damp, u64::MAX, g_prep, |s| {
+            s.step_count().is_multiple_of(50) && holds(s, g_prep, p.damp_factor)
+        })?;
+    }
 
     // 3. Ramp gravity.
-    if g_prep != spec.gravity {
+    if g_prep != spec.gravity && run.enter(Stage::Ramp) != Entry::Skip {
         let ramp_steps = ((p.ramp_time * t_g(spec.gravity.min(g_prep))) / dt).ceil() as u64;
-        let mut k = 0u64;
-        while k < ramp_steps && run.steps < run.budget {
-            k += 1;
+        let k = &cursor.ramp_count;
+        while k.get() < ramp_steps && run.steps < run.budget {
+            k.set(k.get() + 1);
             sim.set_gravity(down::<S>(
-                g_prep + (spec.gravity - g_prep) * k as f64 / ramp_steps as f64,
+                g_prep + (spec.gravity - g_prep) * k.get() as f64 / ramp_steps as f64,
             ))?;
             run.advance(&mut sim, Phase::Ramp, 1, spec.gravity, |_| false)?;
         }
@@ -363,36 +415,52 @@ fn run_protocol<S: Space, L: ContactLaw<S>, F: FnMut(&Progress)>(
     // m γ v is below the criterion's own bound and switching it off changes
     // nothing the verify phase would not see: the release ends there.
     let g = spec.gravity;
-    let halving = (2.0 * t_g(g) / dt).ceil() as u64;
-    let mut current = p.drag / t_g(g);
-    while current > 1e-3 * p.drag / t_g(g) && run.steps < run.budget {
-        current *= 0.5;
-        sim.set_drag(current)?;
-        let still = run.advance(&mut sim, Phase::Release, halving, g, |s| {
-            s.step_count().is_multiple_of(50) && holds(s, g, 1.0)
-        })?;
-        if still {
-            break;
+    let entry = run.enter(Stage::Release);
+    if entry != Entry::Skip {
+        let halving = (2.0 * t_g(g) / dt).ceil() as u64;
+        let current = &cursor.drag;
+        // A resumed release goes on with the halving it was in.
+        let mut within = entry == Entry::Resumed;
+        if !within {
+            current.set(p.drag / t_g(g));
         }
+        while (within || current.get() > 1e-3 * p.drag / t_g(g)) && run.steps < run.budget {
+            if !within {
+                current.set(current.get() * 0.5);
+                sim.set_drag(current.get())?;
+                cursor.stage_start.set(run.steps);
+            }
+            within = false;
+            let left = halving.saturating_sub(run.steps - cursor.stage_start.get());
+            let still = run.advance(&mut sim, Phase::Release, left, g, |s| {
+                s.step_count().is_multiple_of(50) && holds(s, g, 1.0)
+            })?;
+            if still {
+                break;
+            }
+        }
+        sim.set_drag(0.0)?;
     }
-    sim.set_drag(0.0)?;
 
     // 5. Verify the static criterion without drag, at `verify_checks`
     // consecutive checks 50 steps apart.
-    let mut streak = 0u32;
-    let mut check = |s: &Simulation<S, L>| {
-        streak = if holds(s, g, 1.0) { streak + 1 } else { 0 };
-        streak >= p.verify_checks
+    let check = |s: &Simulation<S, L>| {
+        streak.set(if holds(s, g, 1.0) {
+            streak.get() + 1
+        } else {
+            0
+        });
+        streak.get() >= p.verify_checks
     };
-    let done = check(&sim)
+    let entry = run.enter(Stage::Verify);
+    let done = (entry == Entry::Fresh && check(&sim))
         || run.advance(&mut sim, Phase::Verify, u64::MAX, g, |s| {
             s.step_count().is_multiple_of(50) && check(s)
         })?;
-    let steps = run.steps;
     if !done {
-        return Err(not_settled(&sim, steps, true));
+        return Err(not_settled(&sim, run.steps, true));
     }
-    Ok(finished(sim, spec, steps, dt))
+    run.finish(sim, dt)
 }
 
 /// The bed as the simulation holds it: measured, with its contact history.
@@ -421,9 +489,32 @@ struct Runner<'a, F> {
     speed_limit: f64,
     steps: u64,
     budget: u64,
+    writer: Option<&'a Writer<'a>>,
+    cursor: &'a Cursor,
+    spec: &'a BedSpec,
+    resumed_from: Option<u64>,
 }
 
 impl<F: FnMut(&Progress)> Runner<'_, F> {
+    /// Enters a stage at the steps taken so far.
+    fn enter(&self, stage: Stage) -> Entry {
+        self.cursor.enter(stage, self.steps)
+    }
+
+    /// The bed, after a last checkpoint of the protocol's end (so that a
+    /// longer preparation resumed later does not run this one again).
+    fn finish<S: Space, L: ContactLaw<S>>(
+        &self,
+        sim: Simulation<S, L>,
+        dt: f64,
+    ) -> Result<Bed<S>, BedError> {
+        if let Some(w) = self.writer {
+            self.cursor.stage.set(Stage::Done);
+            w.write(self.spec, self.cursor, &sim)?;
+        }
+        Ok(finished(sim, self.spec, self.steps, dt))
+    }
+
     /// Runs up to `count` steps (within the budget) or until `stop` holds;
     /// returns whether `stop` ended it.
     fn advance<S: Space, L: ContactLaw<S>>(
@@ -435,7 +526,10 @@ impl<F: FnMut(&Progress)> Runner<'_, F> {
         mut stop: impl FnMut(&Simulation<S, L>) -> bool,
     ) -> Result<bool, BedError> {
         let mut stopped = false;
+        let mut failed = None;
         let (m, d, limit) = (self.m_mean, self.d_mean, self.speed_limit);
+        let (writer, cursor, spec, resumed_from) =
+            (self.writer, self.cursor, self.spec, self.resumed_from);
         let progress = &mut *self.progress;
         let taken = sim.run(count.min(self.budget.saturating_sub(self.steps)), |s| {
             if s.step_count().is_multiple_of(2000) {
@@ -457,16 +551,36 @@ impl<F: FnMut(&Progress)> Runner<'_, F> {
                     top_height,
                     fastest_contacts,
                     engine: s.stats(),
+                    resumed_from,
                 });
             }
             if stop(s) {
                 stopped = true;
-                ControlFlow::Break(())
-            } else {
-                ControlFlow::Continue(())
+                return ControlFlow::Break(());
             }
+            let Some(w) = writer else {
+                return ControlFlow::Continue(());
+            };
+            let step = s.step_count();
+            let stop_here = w.count_step(step);
+            if stop_here || (step.is_multiple_of(50) && w.due(step)) {
+                failed = match w.write(spec, cursor, s) {
+                    Err(e) => Some(e),
+                    Ok(()) if stop_here => Some(BedError::Stopped {
+                        step,
+                        phase,
+                        path: w.path_text(),
+                    }),
+                    Ok(()) => return ControlFlow::Continue(()),
+                };
+                return ControlFlow::Break(());
+            }
+            ControlFlow::Continue(())
         })?;
         self.steps += taken;
+        if let Some(e) = failed {
+            return Err(e);
+        }
         Ok(stopped)
     }
 }

@@ -121,6 +121,7 @@ pub fn read_lammps_bed<S: Space>(
         },
         parallelism,
         &mut progress,
+        None,
     )
 }
 

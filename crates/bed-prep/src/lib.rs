@@ -27,6 +27,7 @@ pub mod generate;
 pub mod lammps;
 pub mod metrics;
 pub mod progress;
+pub mod resume;
 pub mod settle;
 pub mod spec;
 pub mod tile;
@@ -39,7 +40,8 @@ pub use file::{FORMAT_VERSION, Metadata};
 pub use from_file::{FileCheck, read_lammps_bed};
 pub use metrics::{BedMetrics, StressSample};
 pub use progress::{Phase, Progress};
-pub use settle::settle;
+pub use resume::Checkpoints;
+pub use settle::{settle, settle_resumable};
 pub use spec::{BedSpec, Placement, Preparation, Protocol, Sides, SizeDistribution};
 
 /// A settled bed: its spec, the grains, the container and the metrics.

@@ -44,4 +44,7 @@ pub struct Progress {
     pub fastest_contacts: usize,
     /// Engine counters (steps, rebuilds, wall time per phase).
     pub engine: dem_core::Stats,
+    /// The step this protocol run resumed from a checkpoint at, if it did
+    /// ([`crate::resume`]).
+    pub resumed_from: Option<u64>,
 }

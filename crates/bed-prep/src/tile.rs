@@ -40,6 +40,7 @@ use dem_core::{Domain, Parallelism, Particles, SavedHistory, Space};
 use crate::error::{BedError, invalid};
 use crate::finish::{Start, finish_with};
 use crate::progress::Progress;
+use crate::resume::Resuming;
 use crate::spec::BedSpec;
 use crate::{Bed, generate::container};
 
@@ -153,6 +154,17 @@ pub fn tile_bed<S: Space>(
     parallelism: Parallelism,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<Bed<S>, BedError> {
+    tile_bed_with(parent, spec, parallelism, progress, None)
+}
+
+/// [`tile_bed`], writing and resuming checkpoints when `resuming` says so.
+pub(crate) fn tile_bed_with<S: Space>(
+    parent: &Bed<S>,
+    spec: &BedSpec,
+    parallelism: Parallelism,
+    progress: &mut dyn FnMut(&Progress),
+    resuming: Resuming<'_>,
+) -> Result<Bed<S>, BedError> {
     spec.validate()?;
     if parent_spec(spec).as_ref() != Some(&parent.spec) {
         return Err(invalid(
@@ -174,6 +186,7 @@ pub fn tile_bed<S: Space>(
         },
         parallelism,
         progress,
+        resuming,
     )?;
     bed.metrics.steps += parent.metrics.steps;
     Ok(bed)

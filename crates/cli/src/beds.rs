@@ -48,9 +48,15 @@ impl Settling {
         }
         *last = Some(Instant::now());
         let elapsed = self.started.elapsed().as_secs_f64();
-        let rate = p.step.max(1) as f64 / elapsed.max(1e-9);
+        // A resumed preparation's rate counts the steps made here.
+        let here = p.step.saturating_sub(p.resumed_from.unwrap_or(0));
+        let rate = here.max(1) as f64 / elapsed.max(1e-9);
+        let resumed = match p.resumed_from {
+            Some(at) => format!(", resumed from its checkpoint at step {at}"),
+            None => String::new(),
+        };
         eprintln!(
-            "  settling, {} phase: step {} of at most {} ({elapsed:.0} s; at this rate the limit is {:.0} s away); kinetic energy {:.2e} m g d per grain, static below {:.0e}",
+            "  settling, {} phase: step {}{resumed} of at most {} ({elapsed:.0} s; at this rate the limit is {:.0} s away); kinetic energy {:.2e} m g d per grain, static below {:.0e}",
             phase_name(p.phase),
             p.step,
             self.limit,
@@ -108,7 +114,7 @@ pub fn prepare(scene: &ImpactSpec, par: Parallelism) -> Result<(), String> {
     announce(scene);
     let settling = Settling::new(scene);
     let start = Instant::now();
-    let cache = BedCache::default_location();
+    let cache = experiment::bed_cache();
     let (origin, metrics) = experiment::prepare_bed(scene, &cache, par, |p| settling.report(p))
         .map_err(|e| match &scene.bed.file {
             Some(f) => format!("{e} (the bed of the scene's `bed.file` = {f:?})"),

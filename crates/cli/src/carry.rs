@@ -2,7 +2,6 @@
 
 use std::path::Path;
 
-use bed_prep::BedCache;
 use experiment::RunStore;
 use experiment::carry::{self, Setup};
 
@@ -19,7 +18,7 @@ pub fn carry(
         return Err("invalid `--jobs` = 0: must be >= 1".into());
     }
     let store = RunStore::new(store);
-    let cache = BedCache::default_location();
+    let cache = experiment::bed_cache();
     let plan = carry::plan(&store, from, &cache).map_err(|e| e.to_string())?;
     let stored: f64 = plan.checks.iter().map(|c| c.stored_wall_seconds).sum();
     say!(

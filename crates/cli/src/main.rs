@@ -196,7 +196,7 @@ fn parallelism(threads: Option<usize>) -> Result<Parallelism, String> {
 
 fn bed_for<S: Space>(scene: &ImpactSpec, par: Parallelism) -> Result<Bed<S>, bed_prep::BedError> {
     let spec = &scene.bed;
-    let cache = BedCache::default_location();
+    let cache = experiment::bed_cache();
     let start = Instant::now();
     beds::announce(scene);
     let settling = beds::Settling::new(scene);
@@ -376,7 +376,7 @@ fn impact(
         dir: out,
     });
     beds::prepare(&spec, par)?;
-    let cache = BedCache::default_location();
+    let cache = experiment::bed_cache();
     match experiment::run_scene_with(&spec, &cache, par, snaps, |_| {}) {
         Ok(rec) => {
             output::print_summary(&rec);

@@ -120,7 +120,7 @@ impl<'a> Batch<'a> {
     pub fn new(store: &'a RunStore) -> Self {
         Self {
             store,
-            cache: BedCache::default_location(),
+            cache: crate::bed_cache(),
             version: crate::CODE_VERSION.into(),
             jobs: 1,
             threads: Parallelism::default().threads(),

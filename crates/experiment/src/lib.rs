@@ -67,5 +67,17 @@ pub use whole::{Done, Options, draw_figures, run_study, run_study_with_beds, wri
 /// `Cargo.lock`), computed when the crate is built.
 pub const CODE_VERSION: &str = env!("GRANIMPACT_ENGINE");
 
+/// How often a bed's preparation writes a checkpoint ([`bed_cache`]).
+pub const CHECKPOINT_EVERY: std::time::Duration = std::time::Duration::from_secs(600);
+
+/// The default bed cache ([`bed_prep::BedCache::default_location`]), whose
+/// preparations write a checkpoint every [`CHECKPOINT_EVERY`], tagged with
+/// [`CODE_VERSION`], and resume from one a stopped process left: a bed
+/// that takes hours is made across several processes, bit for bit the bed
+/// one process makes ([`bed_prep::resume`]).
+pub fn bed_cache() -> bed_prep::BedCache {
+    bed_prep::BedCache::default_location().with_checkpoints(CODE_VERSION, CHECKPOINT_EVERY)
+}
+
 /// A study's outcomes: per series, per scene, in the study's order.
 pub type Results = Vec<Vec<Outcome>>;

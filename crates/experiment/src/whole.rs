@@ -41,7 +41,7 @@ impl Default for Options {
             jobs: 1,
             threads: dem_core::Parallelism::default().threads(),
             shard: Shard::default(),
-            cache: BedCache::default_location(),
+            cache: crate::bed_cache(),
             version: None,
             run_missing: true,
         }

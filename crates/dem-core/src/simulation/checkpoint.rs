@@ -12,24 +12,6 @@
 //!
 //! The active region's state is not saved: a checkpoint of a run with the
 //! region on is refused.
-//!
-//! ```
-//! use contact_laws::{Contact, Dim2, Frictionless, Hookean, Viscous, Vec2};
-//! use dem_core::{Config, Domain, Parallelism, Particles, Simulation};
-//! let law = Contact::new(Hookean::new(1e3)?, Viscous::new(1.0)?, Frictionless);
-//! let mut p = Particles::<Dim2>::new();
-//! p.push(Vec2::new(0.0, 0.0), Vec2::new(0.3, 0.0), 0.5, 1.0)?;
-//! p.push(Vec2::new(1.02, 0.0), Vec2::zeros(), 0.5, 1.0)?;
-//! let cfg = Config::new(1e-3).with_skin(0.05);
-//! let mut whole = Simulation::new(p, law, Domain::open(), cfg)?;
-//! whole.run(300, |_| std::ops::ControlFlow::Continue(()))?;
-//! let saved = whole.checkpoint()?;
-//! let mut resumed = Simulation::resume(&saved, law, Parallelism::Threads(1))?;
-//! whole.run(700, |_| std::ops::ControlFlow::Continue(()))?;
-//! resumed.run(700, |_| std::ops::ControlFlow::Continue(()))?;
-//! assert_eq!(whole.particles().positions(), resumed.particles().positions());
-//! # Ok::<(), dem_core::DemError>(())
-//! ```
 
 use contact_laws::{ContactLaw, HistoryValues, Kind, Space};
 
@@ -48,9 +30,30 @@ const MAGIC: &[u8; 8] = b"DEMCKPT\0";
 const LAYOUT: u32 = 1;
 
 impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
-    /// The whole state at this step boundary (see the [module
-    /// docs](self)), ending in an FNV-1a-64 checksum. Refused while the
-    /// active region is on.
+    /// The whole state at this step boundary, ending in an FNV-1a-64
+    /// checksum: the bodies, the neighbour list of the last rebuild (pairs,
+    /// order, springs), the positions at that rebuild, the last forces,
+    /// gravity, drag, time step and domain. [`Simulation::resume`] takes the
+    /// run up bit for bit, on any thread count. Refused while the active
+    /// region is on (its state is not saved).
+    ///
+    /// ```
+    /// use contact_laws::{Contact, Dim2, Frictionless, Hookean, Viscous, Vec2};
+    /// use dem_core::{Config, Domain, Parallelism, Particles, Simulation};
+    /// let law = Contact::new(Hookean::new(1e3)?, Viscous::new(1.0)?, Frictionless);
+    /// let mut p = Particles::<Dim2>::new();
+    /// p.push(Vec2::new(0.0, 0.0), Vec2::new(0.3, 0.0), 0.5, 1.0)?;
+    /// p.push(Vec2::new(1.02, 0.0), Vec2::zeros(), 0.5, 1.0)?;
+    /// let cfg = Config::new(1e-3).with_skin(0.05);
+    /// let mut whole = Simulation::new(p, law, Domain::open(), cfg)?;
+    /// whole.run(300, |_| std::ops::ControlFlow::Continue(()))?;
+    /// let saved = whole.checkpoint()?;
+    /// let mut resumed = Simulation::<Dim2, _>::resume(&saved, law, Parallelism::Threads(1))?;
+    /// whole.run(700, |_| std::ops::ControlFlow::Continue(()))?;
+    /// resumed.run(700, |_| std::ops::ControlFlow::Continue(()))?;
+    /// assert_eq!(whole.particles().positions(), resumed.particles().positions());
+    /// # Ok::<(), dem_core::DemError>(())
+    /// ```
     pub fn checkpoint(&self) -> Result<Vec<u8>, DemError> {
         if self.active.is_some() {
             return Err(invalid(
@@ -257,7 +260,10 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
             && list.offsets.len() == n + 1
             && list.history.len() == list.partners.len()
             && list.wall_history.len() == list.wall_ids.len()
-            && list.offsets.last().is_some_and(|&e| e as usize == list.partners.len())
+            && list
+                .offsets
+                .last()
+                .is_some_and(|&e| e as usize == list.partners.len())
             && list.partners.iter().all(|&j| (j as usize) < n)
             && particles.id.iter().all(|&id| {
                 particles
@@ -266,7 +272,9 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
                     .is_some_and(|&i| (i as usize) < n)
             });
         if !consistent {
-            return Err(bad("its arrays disagree in length (not written by this engine)"));
+            return Err(bad(
+                "its arrays disagree in length (not written by this engine)",
+            ));
         }
         config.validate()?;
         let pool = config.parallelism.pool()?;
@@ -366,10 +374,14 @@ impl Reader<'_> {
         Ok(self.take(1)?[0])
     }
     fn u32(&mut self) -> Result<u32, DemError> {
-        Ok(u32::from_le_bytes(self.take(4)?.try_into().unwrap_or([0; 4])))
+        Ok(u32::from_le_bytes(
+            self.take(4)?.try_into().unwrap_or([0; 4]),
+        ))
     }
     fn u64(&mut self) -> Result<u64, DemError> {
-        Ok(u64::from_le_bytes(self.take(8)?.try_into().unwrap_or([0; 8])))
+        Ok(u64::from_le_bytes(
+            self.take(8)?.try_into().unwrap_or([0; 8]),
+        ))
     }
     fn f64(&mut self) -> Result<f64, DemError> {
         Ok(f64::from_bits(self.u64()?))

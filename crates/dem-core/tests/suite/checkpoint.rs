@@ -134,7 +134,10 @@ fn a_checkpoint_that_cannot_be_resumed_is_refused() {
     assert!(reason(Simulation::resume(b"not one", smooth, one)).contains("first bytes"));
     match Simulation::<Dim2, _>::resume(&saved, rough, one) {
         Err(DemError::Checkpoint { reason }) => assert!(reason.contains("history")),
-        other => panic!("a frictionless checkpoint resumed frictional: {:?}", other.map(|_| ())),
+        other => panic!(
+            "a frictionless checkpoint resumed frictional: {:?}",
+            other.map(|_| ())
+        ),
     }
     let law3 = Contact::new(
         Hookean::new(785.0).unwrap(),
