@@ -2,9 +2,11 @@
 
 use std::path::Path;
 
+use crate::common::grain_bits;
+
 use bed_prep::lammps::DataFile;
 use bed_prep::{Bed, BedCache, BedError, BedSpec, SizeDistribution, cache_key, settle};
-use dem_core::{Dim2, Dim3, Parallelism, Space};
+use dem_core::{Dim2, Dim3, Parallelism};
 
 fn small_bed() -> Bed<Dim2> {
     settle(
@@ -25,21 +27,6 @@ fn tempdir(name: &str) -> std::path::PathBuf {
     d
 }
 
-fn bits<S: Space>(b: &Bed<S>) -> Vec<u64> {
-    let p = &b.particles;
-    let mut out = Vec::new();
-    for id in 0..p.len() as u32 {
-        let i = p.index_of(id).unwrap();
-        for k in 0..S::DIM {
-            out.push(S::component(&p.positions()[i], k).to_bits());
-            out.push(S::component(&p.velocities()[i], k).to_bits());
-        }
-        out.push(p.radii()[i].to_bits());
-        out.push(p.masses()[i].to_bits());
-    }
-    out
-}
-
 #[test]
 fn bed_files_round_trip_and_reject_damage() {
     let bed = small_bed();
@@ -47,7 +34,7 @@ fn bed_files_round_trip_and_reject_damage() {
     let path = dir.join("bed.bed");
     bed.save(&path).unwrap();
     let back = Bed::<Dim2>::load(&path).unwrap();
-    assert_eq!(bits(&bed), bits(&back));
+    assert_eq!(grain_bits(&bed), grain_bits(&back));
     assert_eq!(back.spec, bed.spec);
     assert_eq!(back.metrics, bed.metrics);
     // The JSON sidecar is readable and names the key.
@@ -103,7 +90,7 @@ fn the_cache_settles_a_spec_once() {
         (hit_a, hit_b),
         (bed_prep::Origin::Made, bed_prep::Origin::Cache)
     );
-    assert_eq!(bits(&a), bits(&b));
+    assert_eq!(grain_bits(&a), grain_bits(&b));
     assert!(cache.path(&spec).exists());
     // A corrupted cached file (one that would stop every run with
     // "checksum mismatch") is moved aside and the bed made again, the same.
@@ -126,7 +113,7 @@ fn the_cache_settles_a_spec_once() {
         }
         other => panic!("{other:?}"),
     }
-    assert_eq!(bits(&a), bits(&c));
+    assert_eq!(grain_bits(&a), grain_bits(&c));
     assert!(
         cache.get::<Dim2>(&spec).unwrap().is_some(),
         "the new file reads"
@@ -227,8 +214,8 @@ fn lammps_data_files_round_trip() {
         ..bed.clone()
     };
     assert_eq!(
-        bits(&bed),
-        bits(&back),
+        grain_bits(&bed),
+        grain_bits(&back),
         "positions, velocities, radii and masses must survive exactly"
     );
     std::fs::remove_dir_all(dir).unwrap();

@@ -6,6 +6,8 @@
 
 use std::path::PathBuf;
 
+use crate::common::grain_bits;
+
 use bed_prep::{
     Bed, BedError, BedSpec, Checkpoints, Phase, Preparation, Protocol, settle, settle_resumable,
 };
@@ -17,17 +19,9 @@ fn scratch(name: &str) -> PathBuf {
     d
 }
 
-/// Positions, velocities, springs and metrics, as bits.
+/// The grains ([`grain_bits`]), springs and metrics, as bits.
 fn bits<S: Space>(bed: &Bed<S>) -> Vec<u64> {
-    let p = &bed.particles;
-    let mut out = Vec::new();
-    for id in 0..p.len() as u32 {
-        let i = p.index_of(id).unwrap();
-        for k in 0..S::DIM {
-            out.push(S::component(&p.positions()[i], k).to_bits());
-            out.push(S::component(&p.velocities()[i], k).to_bits());
-        }
-    }
+    let mut out = grain_bits(bed);
     out.extend(bed.history.values.iter().map(|v| v.to_bits()));
     out.extend(
         bed.history
