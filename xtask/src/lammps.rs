@@ -450,23 +450,106 @@ pub(crate) fn scratch(flag: &str) -> Result<std::path::PathBuf, String> {
     Ok(dir)
 }
 
-/// The LAMMPS comparison of `scene` ((a) against `gran/hooke`, (c) against
-/// `gran/hertz/history`) as a Markdown section.
-pub fn compare(scene: Scene, quick: bool, repeats: usize) -> Result<String, String> {
-    // The headline `Speed ratio` line is scene (c)'s; (a)'s is named apart.
-    let (style, goal, headline) = match scene {
-        Scene::Impact2d => ("gran/hooke", 3.0, "2D speed ratio"),
-        Scene::Impact3d => ("gran/hertz/history", 2.0, "Speed ratio"),
-        _ => return Err(format!("scene {} has no LAMMPS counterpart", scene.key())),
-    };
+/// A LAMMPS counterpart of a standard scene in `--vs-lammps`.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Counterpart {
+    /// Scene (a) against `gran/hooke` ([`crate::lammps_2d`]).
+    Hooke,
+    /// Scene (c) against `gran/hertz/history`, the law matched as this
+    /// module's doc says.
+    HertzHistory,
+    /// Scene (c)'s bed and impact under Hertz–Mindlin with the restitution
+    /// dashpot (`bench --laws`'s `hertz-mindlin`: e = 0.5, ν = 0.3, μ = 0.5,
+    /// x_γt = 0.5) against `pair granular … damping tsuji tangential
+    /// mindlin`, the row of `contact_laws::lammps` for that law; both start
+    /// with no tangential springs.
+    Mindlin,
+}
+
+impl Counterpart {
+    pub const ALL: [Counterpart; 3] = [
+        Counterpart::Hooke,
+        Counterpart::HertzHistory,
+        Counterpart::Mindlin,
+    ];
+
+    /// The standard scene it runs.
+    pub fn scene(self) -> Scene {
+        match self {
+            Counterpart::Hooke => Scene::Impact2d,
+            _ => Scene::Impact3d,
+        }
+    }
+
+    /// LAMMPS's style, the goal (per core) and the headline's name.
+    fn style(self) -> (&'static str, f64, &'static str) {
+        match self {
+            Counterpart::Hooke => ("gran/hooke", 3.0, "2D speed ratio"),
+            Counterpart::HertzHistory => ("gran/hertz/history", 2.0, "Speed ratio"),
+            Counterpart::Mindlin => (
+                "granular hertz … damping tsuji tangential mindlin",
+                2.5,
+                "Hertz–Mindlin speed ratio",
+            ),
+        }
+    }
+
+    /// The section's title.
+    fn title(self) -> String {
+        match self {
+            Counterpart::Mindlin => {
+                "Scene (c) under Hertz–Mindlin side by side with LAMMPS `pair granular`".into()
+            }
+            _ => format!("Scene ({}) side by side with LAMMPS", self.scene().key()),
+        }
+    }
+}
+
+/// Scene (c)'s bed and impact under Hertz–Mindlin, ours (one thread, in a
+/// child) then LAMMPS's, the same dt and steps.
+fn run_mindlin(quick: bool, dir: &Path) -> Result<(LammpsRun, crate::Measurement, String), String> {
+    let mut spec = impact_scene(Scene::Impact3d, quick);
+    let cache = BedCache::default_location();
+    let (bed, _) = cache
+        .get_or_make::<Dim3>(&spec.bed, Parallelism::default(), |_| {})
+        .map_err(|e| e.to_string())?;
+    spec.bed.law = crate::laws::law("hertz-mindlin", &spec.bed)?;
+    let ours = crate::bench::measure_named("law-from-rest:hertz-mindlin", 1, quick)?;
+    let (dt, steps) = (ours.dt, ours.steps);
+    crate::lammps_impact::write_input(
+        "scene (c) under Hertz–Mindlin, written by `cargo xtask bench --vs-lammps`",
+        &spec,
+        &bed,
+        dt,
+        steps as usize,
+        dir,
+    )?;
+    let run = LammpsRun::run(dir, spec.intruder_mass() * spec.bed.gravity, dt)?;
+    let pair = contact_laws::lammps::lammps_pair(&spec.bed.law, 3).map_err(|e| e.to_string())?;
+    let notes = format!(
+        "- Ours: scene (c)'s bed and impact under `{}` ({}); LAMMPS: `{}` with `{}` for pairs and the floor (`contact_laws::lammps`'s row for the law). Both start from the bed's positions and velocities with no tangential springs (a data file carries none); the same dt = {dt:.4e} and {steps} steps; input written to `{}`.\n",
+        "hertz-mindlin",
+        crate::laws::describe("hertz-mindlin"),
+        pair.pair_style,
+        pair.pair_coeff,
+        dir.join("in.impact").display()
+    );
+    Ok((run, ours, notes))
+}
+
+/// The LAMMPS comparison `pair` as a Markdown section: alternating paired
+/// repeats, the median pair's table and its speed ratio.
+pub fn compare(pair: Counterpart, quick: bool, repeats: usize) -> Result<String, String> {
+    let (style, goal, headline) = pair.style();
     let dir = scratch("vs-lammps")?;
     // Alternating paired repeats: each is our run, then LAMMPS's, on the
     // same bed; the ratio reported is the median of the per-pair ratios.
     let mut pairs = Vec::with_capacity(repeats.max(1));
     for _ in 0..repeats.max(1) {
-        pairs.push(match scene {
-            Scene::Impact2d => crate::lammps_2d::run_pair(quick, &dir)?,
-            _ => run_lammps(quick, &dir)?,
+        pairs.push(match pair {
+            Counterpart::Hooke => crate::lammps_2d::run_pair(quick, &dir)?,
+            Counterpart::HertzHistory => run_lammps(quick, &dir)?,
+            Counterpart::Mindlin => run_mindlin(quick, &dir)?,
         });
     }
     let ns_of = |l: &LammpsRun, o: &crate::Measurement| {
@@ -531,15 +614,24 @@ pub fn compare(scene: Scene, quick: bool, repeats: usize) -> Result<String, Stri
             o_at_l, l_at_o, rms
         );
     }
-    Ok(format!(
-        "\n### Scene ({}) side by side with LAMMPS\n\n{s}",
-        scene.key()
-    ))
+    Ok(format!("\n### {}\n\n{s}", pair.title()))
 }
 
 #[cfg(test)]
 mod tests {
-    use super::curve_comparison;
+    use super::{Counterpart, curve_comparison};
+
+    #[test]
+    fn the_mindlin_counterpart_runs_scene_c_under_tsuji_and_mindlin() {
+        assert_eq!(Counterpart::Mindlin.scene(), crate::scenes::Scene::Impact3d);
+        let bed = bed_prep::BedSpec::paper_3d(1000);
+        let law = crate::laws::law("hertz-mindlin", &bed).unwrap();
+        let pair = contact_laws::lammps::lammps_pair(&law, 3).unwrap();
+        assert_eq!(pair.pair_style, "pair_style granular");
+        for part in ["hertz ", "damping tsuji", "tangential mindlin"] {
+            assert!(pair.pair_coeff.contains(part), "{}", pair.pair_coeff);
+        }
+    }
 
     #[test]
     fn curve_comparison_of_equal_shifted_and_two_peaked_curves() {

@@ -77,15 +77,19 @@ fn scenes(root: &Path, quick: bool) -> Result<Vec<ImpactSpec>, String> {
     Ok(out)
 }
 
-/// LAMMPS's run of `spec` on `bed` for `steps` steps of `dt`: the per-step
-/// grain force on the intruder (`f_z + M g`) and the run's `Loop time` (s).
-fn lammps_run(
+/// Writes `dir/bed.data` and `dir/in.impact`: `spec` on `bed` for `steps`
+/// steps of `dt` under `pair granular` with the row of
+/// `contact_laws::lammps` for `spec`'s law (the floor as `fix wall/gran
+/// granular` with the same model), the intruder's `f_z` recorded each step
+/// to `force.txt`. `what` heads the input.
+pub(crate) fn write_input(
+    what: &str,
     spec: &ImpactSpec,
     bed: &Bed<Dim3>,
     dt: f64,
     steps: usize,
     dir: &Path,
-) -> Result<(Vec<f64>, f64), String> {
+) -> Result<(), String> {
     let pair = lammps_pair(&spec.bed.law, 3).map_err(|e| e.to_string())?;
     let model = pair
         .pair_coeff
@@ -105,16 +109,31 @@ fix record all print 1 \"${{fz}}\" file force.txt screen no
 thermo 1000
 run {steps}
 ",
-        head = input_head(
-            "impact, written by `cargo xtask lammps-impact`",
-            spec.skin,
-            3
-        ),
+        head = input_head(what, spec.skin, 3),
         style = pair.pair_style,
         coeff = pair.pair_coeff,
         g = spec.bed.gravity,
     );
-    std::fs::write(dir.join("in.impact"), &input).map_err(|e| e.to_string())?;
+    std::fs::write(dir.join("in.impact"), &input).map_err(|e| e.to_string())
+}
+
+/// LAMMPS's run of `spec` on `bed` for `steps` steps of `dt`: the per-step
+/// grain force on the intruder (`f_z + M g`) and the run's `Loop time` (s).
+fn lammps_run(
+    spec: &ImpactSpec,
+    bed: &Bed<Dim3>,
+    dt: f64,
+    steps: usize,
+    dir: &Path,
+) -> Result<(Vec<f64>, f64), String> {
+    write_input(
+        "impact, written by `cargo xtask lammps-impact`",
+        spec,
+        bed,
+        dt,
+        steps,
+        dir,
+    )?;
     let log = run_lmp(dir)?;
     let (loop_seconds, _, _) = parse_log(&log).ok_or("no \"Loop time\" line in the LAMMPS log")?;
     let weight = spec.intruder_mass() * spec.bed.gravity;

@@ -92,18 +92,33 @@ pub fn law(name: &str, bed: &BedSpec) -> Result<LawSpec, String> {
     })
 }
 
-/// Runs scene (c) under the law `name` (in the `bench-one` child).
-pub fn run(name: &str, threads: usize, quick: bool) -> Result<Measurement, String> {
+/// Runs scene (c) under the law `name` (in the `bench-one` child). With
+/// `from_rest` the bed starts with no tangential springs and the force
+/// series is kept: the start and the record of a LAMMPS run from a data
+/// file, which carries no contact history.
+pub fn run(
+    name: &str,
+    threads: usize,
+    quick: bool,
+    from_rest: bool,
+) -> Result<Measurement, String> {
     let mut spec = impact_scene(Scene::Impact3d, quick);
     let cache = BedCache::default_location();
     let par = Parallelism::Threads(threads);
-    let (bed, _) = cache
+    let (mut bed, _) = cache
         .get_or_make::<Dim3>(&spec.bed, par, |_| {})
         .map_err(|e| e.to_string())?;
     spec.bed.law = law(name, &spec.bed)?;
+    if from_rest {
+        bed.history = Default::default();
+    }
     let mut m = crate::scenes::time_impact(Scene::Impact3d, &spec, bed, par, quick)?;
-    m.scene = format!("(c) under `{name}`");
-    m.force_series.clear();
+    if from_rest {
+        m.scene = format!("(c) under `{name}`, no tangential springs at the start");
+    } else {
+        m.scene = format!("(c) under `{name}`");
+        m.force_series.clear();
+    }
     Ok(m)
 }
 

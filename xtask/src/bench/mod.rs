@@ -131,7 +131,8 @@ pub struct BenchArgs {
     /// The 3D scenes on the tiled bed.
     #[arg(long)]
     tiled_3d: bool,
-    /// Run scenes (a) and (c), where chosen, in LAMMPS too (needs `lmp`).
+    /// Run scenes (a) and (c), where chosen, in LAMMPS too (needs `lmp`);
+    /// (c) twice: under its law and under Hertz–Mindlin.
     #[arg(long)]
     vs_lammps: bool,
     /// Time to F_max on the 100,000-sphere bed, ours with the active region
@@ -211,7 +212,11 @@ pub fn measure(scene: Scene, threads: usize, quick: bool) -> Result<Measurement,
     measure_named(scene.key(), threads, quick)
 }
 
-fn measure_named(scene: &str, threads: usize, quick: bool) -> Result<Measurement, String> {
+pub(crate) fn measure_named(
+    scene: &str,
+    threads: usize,
+    quick: bool,
+) -> Result<Measurement, String> {
     let exe = std::env::current_exe().map_err(|e| e.to_string())?;
     let mut cmd = Command::new(exe);
     cmd.arg("bench-one").arg(scene).arg(threads.to_string());
@@ -281,10 +286,12 @@ pub fn bench(args: &BenchArgs, line: String) -> Result<(), String> {
         report.push_str(&table_rows(&srows));
     }
     if o.vs_lammps {
-        // Each chosen scene with a LAMMPS counterpart: (a) and (c).
-        for scene in [Scene::Impact2d, Scene::Impact3d] {
-            if o.scenes.contains(&scene) {
-                report.push_str(&lammps::compare(scene, o.quick, o.repeats)?);
+        // Each chosen scene's LAMMPS counterparts: (a) against `gran/hooke`;
+        // (c) against `gran/hertz/history` and, under Hertz–Mindlin, against
+        // `pair granular`.
+        for pair in lammps::Counterpart::ALL {
+            if o.scenes.contains(&pair.scene()) {
+                report.push_str(&lammps::compare(pair, o.quick, o.repeats)?);
             }
         }
     }
@@ -390,7 +397,9 @@ pub fn bench_one(args: &[String]) -> Result<(), String> {
     } else if let Some(n) = name.strip_prefix("lattice-table:") {
         scenes::run_lattice_as(n.parse().map_err(|_| "bad lattice size")?, threads, true)?
     } else if let Some(law) = name.strip_prefix("law:") {
-        laws::run(law, threads, quick)?
+        laws::run(law, threads, quick, false)?
+    } else if let Some(law) = name.strip_prefix("law-from-rest:") {
+        laws::run(law, threads, quick, true)?
     } else {
         Scene::parse(name)?.run(threads, quick)?
     };
