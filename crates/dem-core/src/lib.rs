@@ -67,6 +67,7 @@ mod neighbor;
 mod pair_batch;
 pub mod parallel;
 pub mod particles;
+mod permutation;
 pub mod simulation;
 pub mod snapshot;
 

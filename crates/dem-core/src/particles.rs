@@ -248,31 +248,27 @@ impl<S: Space> Particles<S> {
         &mut self.position
     }
 
-    /// Reorders every array so that new index `k` holds old index `order[k]`.
+    /// Reorders every array so that new index `k` holds old index `order[k]`,
+    /// in place: only the bodies whose index changes are moved
+    /// ([`crate::permutation`]).
     pub(crate) fn permute(&mut self, order: &[u32]) {
-        fn apply<T: Copy>(v: &mut Vec<T>, order: &[u32]) {
-            if v.is_empty() {
-                return;
-            }
-            let new: Vec<T> = order.iter().map(|&o| v[o as usize]).collect();
-            *v = new;
-        }
-        apply(&mut self.id, order);
-        apply(&mut self.position, order);
-        apply(&mut self.velocity, order);
-        apply(&mut self.angular_velocity, order);
-        apply(&mut self.force, order);
-        apply(&mut self.torque, order);
-        apply(&mut self.radius, order);
-        apply(&mut self.mass, order);
-        apply(&mut self.inv_mass, order);
-        apply(&mut self.inv_inertia, order);
-        apply(&mut self.kind, order);
-        apply(&mut self.mobility, order);
-        apply(&mut self.disturbed, order);
-        apply(&mut self.rest_force, order);
-        for (k, &id) in self.id.iter().enumerate() {
-            self.index[id as usize] = k as u32;
+        let cycles = crate::permutation::Cycles::of(order);
+        cycles.apply(&mut self.id);
+        cycles.apply(&mut self.position);
+        cycles.apply(&mut self.velocity);
+        cycles.apply(&mut self.angular_velocity);
+        cycles.apply(&mut self.force);
+        cycles.apply(&mut self.torque);
+        cycles.apply(&mut self.radius);
+        cycles.apply(&mut self.mass);
+        cycles.apply(&mut self.inv_mass);
+        cycles.apply(&mut self.inv_inertia);
+        cycles.apply(&mut self.kind);
+        cycles.apply(&mut self.mobility);
+        cycles.apply(&mut self.disturbed);
+        cycles.apply(&mut self.rest_force);
+        for &k in cycles.moved() {
+            self.index[self.id[k as usize] as usize] = k;
         }
     }
 }

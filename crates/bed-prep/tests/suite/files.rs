@@ -387,3 +387,41 @@ fn specs_round_trip_through_json_exactly() {
         assert_eq!(back, spec);
     }
 }
+
+/// The CRC of bed files, eight bytes at a time, against the one-byte-at-a-time
+/// definition (reflected, polynomial 0xEDB88320) on arbitrary bytes: every
+/// length from 0 to 64 is drawn, so every remainder after the whole eights
+/// is met.
+mod crc {
+    use proptest::prelude::*;
+
+    fn bytewise(bytes: &[u8]) -> u32 {
+        let mut crc = 0xFFFF_FFFFu32;
+        for &b in bytes {
+            crc ^= b as u32;
+            for _ in 0..8 {
+                crc = if crc & 1 != 0 {
+                    0xEDB8_8320 ^ (crc >> 1)
+                } else {
+                    crc >> 1
+                };
+            }
+        }
+        !crc
+    }
+
+    proptest! {
+        #[test]
+        fn crc32_is_the_bytewise_crc(bytes in proptest::collection::vec(any::<u8>(), 0..64)) {
+            prop_assert_eq!(bed_prep::file::crc32(&bytes), bytewise(&bytes));
+        }
+    }
+
+    #[test]
+    fn crc32_check_values() {
+        assert_eq!(bed_prep::file::crc32(b""), 0);
+        assert_eq!(bed_prep::file::crc32(b"123456789"), 0xCBF4_3926);
+        let long: Vec<u8> = (0..10_007u32).map(|k| (k * 31 % 251) as u8).collect();
+        assert_eq!(bed_prep::file::crc32(&long), bytewise(&long));
+    }
+}
