@@ -31,7 +31,7 @@ use dem_core::Parallelism;
 use experiment::study::{Scale, Study};
 use intruder::{ImpactSpec, run_impact};
 
-use crate::lammps::{input_head, lmp_found, parse_log, read_forces, run_lmp, write_impact_data};
+use crate::lammps::{LammpsRun, input_head, lmp_found, write_impact_data};
 
 /// Options of `cargo xtask lammps-impact`.
 #[derive(Clone, Debug)]
@@ -134,13 +134,8 @@ fn lammps_run(
         steps,
         dir,
     )?;
-    let log = run_lmp(dir)?;
-    let (loop_seconds, _, _) = parse_log(&log).ok_or("no \"Loop time\" line in the LAMMPS log")?;
-    let weight = spec.intruder_mass() * spec.bed.gravity;
-    Ok((
-        read_forces(dir)?.iter().map(|f| f + weight).collect(),
-        loop_seconds,
-    ))
+    let run = LammpsRun::run(dir, spec.intruder_mass() * spec.bed.gravity, dt)?;
+    Ok((run.forces, run.loop_seconds))
 }
 
 fn percent(ours: f64, theirs: f64) -> String {
