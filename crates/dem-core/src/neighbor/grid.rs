@@ -25,6 +25,18 @@ pub(crate) struct Grid {
 }
 
 impl Grid {
+    /// One cell at the origin (width unset), no axis periodic: the start
+    /// that [`Grid::new`] and a checkpoint's reader fill in.
+    pub fn unit() -> Self {
+        Grid {
+            origin: [0.0; 3],
+            inv_width: [0.0; 3],
+            n: [1; 3],
+            periodic: [false; 3],
+            order: [0, 1, 2],
+        }
+    }
+
     /// Cells at least `cutoff` wide covering the particles (non-periodic
     /// axes: their bounding box at this rebuild; periodic axes: the period).
     pub fn new<S: Space>(
@@ -32,13 +44,7 @@ impl Grid {
         domain: &Domain<S>,
         cutoff: f64,
     ) -> Result<Self, DemError> {
-        let mut g = Grid {
-            origin: [0.0; 3],
-            inv_width: [0.0; 3],
-            n: [1; 3],
-            periodic: [false; 3],
-            order: [0, 1, 2],
-        };
+        let mut g = Grid::unit();
         let mut width = cutoff;
         let limit = (8 * positions.len()).max(1024);
         loop {

@@ -2,24 +2,24 @@
 //!
 //! A pair's history (the tangential spring, say) belongs to the pair of
 //! bodies, not to a slot of the list: at a rebuild each new pair looks its
-//! entry up in its owner's old row by the partner's stable id, and each
-//! wall entry by the wall's index; a pair not listed before starts from the
-//! default. Each entry is a lookup, so the result does not depend on how the
-//! work is split.
+//! entry up in its owner's old row by the partner's index before the
+//! re-sort (`order[j]`, new index → old), and each wall entry by the wall's
+//! index; a pair not listed before starts from the default. Between two
+//! rebuilds bodies are only appended, never removed or reordered, so an
+//! old index names one body, as its stable id would, without a lookup
+//! through the id table. Each entry is a lookup, so the result does not
+//! depend on how the work is split.
 
 use rayon::prelude::*;
 
 use super::NeighborList;
 use super::search::Found;
 use crate::parallel::CHUNK;
-use crate::particles::Particles;
 
-/// The lists of the last rebuild, kept to carry their history.
+/// The lists of the last rebuild, kept to carry their history: partners by
+/// their index before the re-sort.
 pub(super) struct OldLists<H> {
-    /// Partners by id, so that the carry-over compares ids in one
-    /// contiguous row instead of chasing an index per comparison.
-    partner_ids: Vec<u32>,
-    local_of_id: Vec<u32>,
+    partners: Vec<u32>,
     offsets: Vec<u32>,
     history: Vec<H>,
     wall_offsets: Vec<u32>,
@@ -28,35 +28,27 @@ pub(super) struct OldLists<H> {
 }
 
 impl<H> OldLists<H> {
-    /// The old partners, by id.
-    pub fn partner_ids(&self) -> &[u32] {
-        &self.partner_ids
+    /// The old partners, by index before the re-sort.
+    pub fn partners(&self) -> &[u32] {
+        &self.partners
     }
 
     /// The old rows: owner `o`'s are `offsets[o]..offsets[o + 1]`.
     pub fn offsets(&self) -> &[u32] {
         &self.offsets
     }
+
+    /// The old history array, for the next rebuild to write into.
+    pub fn into_history(self) -> Vec<H> {
+        self.history
+    }
 }
 
 impl<H: Copy + Default + Send + Sync> OldLists<H> {
-    /// Takes the lists out of `list` before `particles` are re-sorted.
-    pub fn take<S: contact_laws::Space>(
-        list: &mut NeighborList<H>,
-        particles: &Particles<S>,
-        pool: &rayon::ThreadPool,
-    ) -> Self {
-        let ids = &particles.id;
-        // Turned into ids in place: no second partner array at the peak.
-        let mut partner_ids = std::mem::take(&mut list.partners);
-        pool.install(|| {
-            partner_ids
-                .par_iter_mut()
-                .for_each(|j| *j = ids[*j as usize])
-        });
+    /// Takes the lists out of `list` before the bodies are re-sorted.
+    pub fn take(list: &mut NeighborList<H>) -> Self {
         Self {
-            partner_ids,
-            local_of_id: particles.index.clone(),
+            partners: std::mem::take(&mut list.partners),
             offsets: std::mem::take(&mut list.offsets),
             history: std::mem::take(&mut list.history),
             wall_offsets: std::mem::take(&mut list.wall_offsets),
@@ -66,16 +58,33 @@ impl<H: Copy + Default + Send + Sync> OldLists<H> {
     }
 }
 
-/// The history of every pair and wall entry of `found` (bodies with ids
-/// `ids`, in the new order): carried from `old` by (owner id, partner id)
-/// and (id, wall), else the default.
+/// Position of `target` in `row`, searched from `cursor` on and then from
+/// the row's start: a row's partners are unique, so this is the one match a
+/// search from the start finds, and a row whose partners kept their order
+/// (every row of bodies that did not move) costs one comparison per entry.
+#[inline(always)]
+fn find_from(row: &[u32], cursor: usize, target: u32) -> Option<usize> {
+    let cursor = cursor.min(row.len());
+    row[cursor..]
+        .iter()
+        .position(|&p| p == target)
+        .map(|m| m + cursor)
+        .or_else(|| row[..cursor].iter().position(|&p| p == target))
+}
+
+/// The history of every pair and wall entry of `found` (bodies re-sorted
+/// so that new index `i` was old index `order[i]`): carried from `old` by
+/// (owner, partner) and (owner, wall), else the default. The history is
+/// written into `spare` where it is large enough and not much larger (a
+/// quarter), else into a new array of exact size.
 pub(super) fn carry<H: Copy + Default + Send + Sync>(
     old: Option<&OldLists<H>>,
     found: &Found,
-    ids: &[u32],
+    order: &[u32],
+    spare: Vec<H>,
     pool: &rayon::ThreadPool,
 ) -> (Vec<H>, Vec<H>) {
-    let n = ids.len();
+    let n = order.len();
     let chunks = n.div_ceil(CHUNK);
     let npairs = found.partners.len();
     let Some(old) = old else {
@@ -88,7 +97,15 @@ pub(super) fn carry<H: Copy + Default + Send + Sync>(
     let (wall_offsets, wall_ids) = (&found.wall_offsets, &found.wall_ids);
     // Written in place, each chunk into its own slice of the result (no
     // per-chunk copy to gather: one history less at the rebuild's peak).
-    let mut history = vec![H::default(); npairs];
+    let mut history = if (npairs..=npairs + npairs / 4).contains(&spare.capacity()) {
+        let mut h = spare;
+        h.clear();
+        h.resize(npairs, H::default());
+        h
+    } else {
+        drop(spare);
+        vec![H::default(); npairs]
+    };
     let mut wall_history = vec![H::default(); wall_ids.len()];
     let mut slices = Vec::with_capacity(chunks);
     {
@@ -109,28 +126,29 @@ pub(super) fn carry<H: Copy + Default + Send + Sync>(
                 wall_offsets[owners.start] as usize,
             );
             for i in owners {
-                let old_i = old
-                    .local_of_id
-                    .get(ids[i] as usize)
-                    .map(|&o| o as usize)
-                    // A particle added since the last rebuild has no old
-                    // list: its entries keep the default.
-                    .filter(|&o| o + 1 < old.offsets.len());
-                let Some(old_i) = old_i else { continue };
-                let (oa, ob) = (old.offsets[old_i] as usize, old.offsets[old_i + 1] as usize);
+                // A body appended since the last rebuild has no old row:
+                // its entries keep the default.
+                let o = order[i] as usize;
+                if o + 1 >= old.offsets.len() {
+                    continue;
+                }
+                let row = &old.partners[old.offsets[o] as usize..old.offsets[o + 1] as usize];
+                let hist = &old.history[old.offsets[o] as usize..old.offsets[o + 1] as usize];
+                let mut cursor = 0;
                 for k in offsets[i] as usize..offsets[i + 1] as usize {
-                    let pid = ids[partners[k] as usize];
-                    if let Some(m) = (oa..ob).find(|&m| old.partner_ids[m] == pid) {
-                        h[k - base] = old.history[m];
+                    if let Some(m) = find_from(row, cursor, order[partners[k] as usize]) {
+                        h[k - base] = hist[m];
+                        cursor = m + 1;
                     }
                 }
                 let (wa, wb) = (
-                    old.wall_offsets[old_i] as usize,
-                    old.wall_offsets[old_i + 1] as usize,
+                    old.wall_offsets[o] as usize,
+                    old.wall_offsets[o + 1] as usize,
                 );
+                let (wrow, whist) = (&old.wall_ids[wa..wb], &old.wall_history[wa..wb]);
                 for k in wall_offsets[i] as usize..wall_offsets[i + 1] as usize {
-                    if let Some(m) = (wa..wb).find(|&m| old.wall_ids[m] == wall_ids[k]) {
-                        wh[k - wbase] = old.wall_history[m];
+                    if let Some(m) = wrow.iter().position(|&w| w == wall_ids[k]) {
+                        wh[k - wbase] = whist[m];
                     }
                 }
             }

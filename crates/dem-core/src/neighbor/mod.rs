@@ -1,6 +1,6 @@
 //! Neighbour search: a linked-cell grid feeding a half Verlet list with a
 //! skin, particles re-sorted by cell at every rebuild, and per-pair contact
-//! history carried across rebuilds by particle id.
+//! history carried across rebuilds pair by pair.
 //!
 //! Each pair is stored once, under its *owner*: the wide body of a pair of
 //! one wide body (any body that is not a [`Kind::GRAIN`], e.g. the
@@ -64,6 +64,12 @@ pub(crate) struct NeighborList<H> {
     pub wall_offsets: Vec<u32>,
     pub wall_ids: Vec<u32>,
     pub wall_history: Vec<H>,
+    /// The history array of the rebuild before, its entries stale: the next
+    /// rebuild writes its history into it. A rebuild holds the old and the
+    /// new history at once either way; keeping the old one's pages saves
+    /// the next rebuild faulting in and zeroing a fresh array (the largest
+    /// it makes), and leaves the resident peak as it was.
+    spare_history: Vec<H>,
     /// Number of rebuilds so far.
     pub rebuilds: u64,
     /// Rows kept without a search, over all rebuilds.
@@ -84,6 +90,7 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
             wall_offsets: vec![0],
             wall_ids: Vec::new(),
             wall_history: Vec::new(),
+            spare_history: Vec::new(),
             rebuilds: 0,
             kept_rows: 0,
             last_grid: None,
@@ -100,7 +107,7 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
                 + bytes(&self.serial)
                 + bytes(&self.wall_offsets)
                 + bytes(&self.wall_ids),
-            bytes(&self.history) + bytes(&self.wall_history),
+            bytes(&self.history) + bytes(&self.wall_history) + bytes(&self.spare_history),
         )
     }
 
@@ -164,6 +171,10 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
         // the moved bodies, not the cells.
         let reuse_flags = unmoved.map(|u| {
             let now: Vec<bool> = binned.order.iter().map(|&o| u[o as usize]).collect();
+            let mut new_of_old = vec![0u32; n];
+            for (k, &o) in binned.order.iter().enumerate() {
+                new_of_old[o as usize] = k as u32;
+            }
             let mut moved_cell = vec![false; grid.total()];
             let mut near_moved = vec![false; grid.total()];
             let mut around = Vec::with_capacity(27);
@@ -176,13 +187,13 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
                     }
                 }
             }
-            (now, near_moved)
+            (u, now, near_moved, new_of_old)
         });
         // Keep what is needed to carry history (nothing for zero-size
         // history) or to keep rows.
         let carry = std::mem::size_of::<H>() > 0;
         let old = if carry || reuse_flags.is_some() {
-            Some(OldLists::take(self, particles, pool))
+            Some(OldLists::take(self))
         } else {
             // Nothing to carry: the old lists go before the new are built.
             self.partners = Vec::new();
@@ -192,11 +203,14 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
         particles.permute(&binned.order);
         let slabs = Slabs::new(&grid, S::DIM, &binned.start, n);
         let reuse = match (&reuse_flags, &old) {
-            (Some((unmoved, near_moved)), Some(old)) => Some(Reuse {
+            (Some((unmoved_old, unmoved, near_moved, new_of_old)), Some(old)) => Some(Reuse {
+                old_serial: &self.serial,
                 unmoved,
+                unmoved_old,
                 near_moved,
                 order: &binned.order,
-                old_ids: old.partner_ids(),
+                new_of_old,
+                old_partners: old.partners(),
                 old_offsets: old.offsets(),
             }),
             _ => None,
@@ -214,7 +228,12 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
         );
         let found_kept = found.kept;
         let old = old.filter(|_| carry);
-        let (history, wall_history) = carry_history(old.as_ref(), &found, &particles.id, pool);
+        let spare = std::mem::take(&mut self.spare_history);
+        let (history, wall_history) =
+            carry_history(old.as_ref(), &found, &binned.order, spare, pool);
+        if let Some(old) = old {
+            self.spare_history = old.into_history();
+        }
         self.offsets = found.offsets;
         self.partners = found.partners;
         self.history = history;

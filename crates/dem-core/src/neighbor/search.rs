@@ -29,16 +29,24 @@ pub(super) struct Found {
 
 /// What a rebuild may take from the last one instead of searching: a grain
 /// that has not moved since (`unmoved`, in the new order), in a cell whose
-/// 3^D neighbourhood holds no moved body (`near_moved` false), with every old partner
-/// unmoved too, has exactly the partners it had (the same bodies at the
-/// same places in the same cells of the same grid): its old row, by id
-/// (`old_ids`, `old_offsets`, by old index `order[i]`), mapped to the new
-/// indices (`index`, by id) and sorted, is what the search would find.
+/// 3^D neighbourhood holds no moved body (`near_moved` false), with every old
+/// partner unmoved too (`unmoved_old`, by old index), has exactly the
+/// partners it had (the same bodies at the same places in the same cells of
+/// the same grid): its old row (`old_partners`, `old_offsets`, by old index
+/// `order[i]`), mapped to the new indices (`new_of_old`), is what the search
+/// would find. The map keeps the row sorted: the counting sort is stable,
+/// and unmoved bodies stay in their cells, so their order is kept. Such an
+/// owner runs apart exactly when it did before (`old_serial`, by old
+/// index): its partners are in the same cells, and on the same grid the
+/// same cells are in the same slabs.
 pub(super) struct Reuse<'a> {
+    pub old_serial: &'a [u32],
     pub unmoved: &'a [bool],
+    pub unmoved_old: &'a [bool],
     pub near_moved: &'a [bool],
     pub order: &'a [u32],
-    pub old_ids: &'a [u32],
+    pub new_of_old: &'a [u32],
+    pub old_partners: &'a [u32],
     pub old_offsets: &'a [u32],
 }
 
@@ -107,13 +115,13 @@ pub(super) fn find_pairs<S: Space>(
                             if !li && r.unmoved[i] && !r.near_moved[sorted_cell[i] as usize] =>
                         {
                             let o = r.order[i] as usize;
-                            let row = &r.old_ids
+                            let row = &r.old_partners
                                 [r.old_offsets[o] as usize..r.old_offsets[o + 1] as usize];
-                            let all_unmoved = row
-                                .iter()
-                                .all(|&id| r.unmoved[particles.index[id as usize] as usize]);
+                            let all_unmoved = row.iter().all(|&j| r.unmoved_old[j as usize]);
                             if all_unmoved {
-                                partners.extend(row.iter().map(|&id| particles.index[id as usize]));
+                                let base = partners.len();
+                                partners.extend(row.iter().map(|&j| r.new_of_old[j as usize]));
+                                debug_assert!(partners[base..].is_sorted());
                             }
                             all_unmoved
                         }
@@ -186,14 +194,21 @@ pub(super) fn find_pairs<S: Space>(
                         };
                         partners.truncate(base + listed);
                     }
-                    partners[first..].sort_unstable();
+                    if !kept {
+                        partners[first..].sort_unstable();
+                    }
                     counts.push((partners.len() - first) as u32);
-                    let si = slabs.of_cell(sorted_cell[i]);
-                    if large[i]
-                        || partners[first..]
-                            .iter()
-                            .any(|&j| !slabs.adjacent(si, slabs.of_cell(sorted_cell[j as usize])))
-                    {
+                    let runs_apart = match reuse {
+                        Some(r) if kept => r.old_serial.binary_search(&r.order[i]).is_ok(),
+                        _ => {
+                            let si = slabs.of_cell(sorted_cell[i]);
+                            large[i]
+                                || partners[first..].iter().any(|&j| {
+                                    !slabs.adjacent(si, slabs.of_cell(sorted_cell[j as usize]))
+                                })
+                        }
+                    };
+                    if runs_apart {
                         serial.push(i as u32);
                     }
                 }
@@ -212,15 +227,18 @@ pub(super) fn find_pairs<S: Space>(
     let mut wall_ids = Vec::with_capacity(total(|c| c.3.len()));
     let mut serial = Vec::with_capacity(total(|c| c.4.len()));
     let kept = total(|c| c.5);
+    let (mut end, mut wall_end) = (0u32, 0u32);
     for (counts, p, wcounts, w, ser, _) in built {
         serial.extend_from_slice(&ser);
-        for cnt in counts {
-            offsets.push(offsets.last().copied().unwrap_or(0) + cnt);
-        }
+        offsets.extend(counts.iter().map(|&cnt| {
+            end += cnt;
+            end
+        }));
         partners.extend_from_slice(&p);
-        for cnt in wcounts {
-            wall_offsets.push(wall_offsets.last().copied().unwrap_or(0) + cnt);
-        }
+        wall_offsets.extend(wcounts.iter().map(|&cnt| {
+            wall_end += cnt;
+            wall_end
+        }));
         wall_ids.extend_from_slice(&w);
     }
     Found {

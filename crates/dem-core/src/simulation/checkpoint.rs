@@ -220,13 +220,7 @@ impl<S: Space, L: ContactLaw<S>> Simulation<S, L> {
         list.rebuilds = r.u64()?;
         list.kept_rows = r.u64()?;
         if r.u8()? != 0 {
-            let mut g = Grid {
-                origin: [0.0; 3],
-                inv_width: [0.0; 3],
-                n: [1; 3],
-                periodic: [false; 3],
-                order: [0, 1, 2],
-            };
+            let mut g = Grid::unit();
             for k in 0..3 {
                 g.origin[k] = r.f64()?;
                 g.inv_width[k] = r.f64()?;
