@@ -54,7 +54,7 @@ pub enum FitError {
         value: f64,
     },
     /// Too few points left (after exclusions) for a fit with an error bar.
-    #[error("{0} points remain; a fit with a standard error needs at least 3")]
+    #[error("points remaining: {0}; a fit with a standard error needs at least 3")]
     TooFew(usize),
     /// All remaining x are equal.
     #[error("all x values are equal: the exponent is undetermined")]

@@ -37,11 +37,6 @@ impl<H> OldLists<H> {
     pub fn offsets(&self) -> &[u32] {
         &self.offsets
     }
-
-    /// The old history array, for the next rebuild to write into.
-    pub fn into_history(self) -> Vec<H> {
-        self.history
-    }
 }
 
 impl<H: Copy + Default + Send + Sync> OldLists<H> {
@@ -74,14 +69,11 @@ fn find_from(row: &[u32], cursor: usize, target: u32) -> Option<usize> {
 
 /// The history of every pair and wall entry of `found` (bodies re-sorted
 /// so that new index `i` was old index `order[i]`): carried from `old` by
-/// (owner, partner) and (owner, wall), else the default. The history is
-/// written into `spare` where it is large enough and not much larger (a
-/// quarter), else into a new array of exact size.
+/// (owner, partner) and (owner, wall), else the default.
 pub(super) fn carry<H: Copy + Default + Send + Sync>(
     old: Option<&OldLists<H>>,
     found: &Found,
     order: &[u32],
-    spare: Vec<H>,
     pool: &rayon::ThreadPool,
 ) -> (Vec<H>, Vec<H>) {
     let n = order.len();
@@ -97,15 +89,7 @@ pub(super) fn carry<H: Copy + Default + Send + Sync>(
     let (wall_offsets, wall_ids) = (&found.wall_offsets, &found.wall_ids);
     // Written in place, each chunk into its own slice of the result (no
     // per-chunk copy to gather: one history less at the rebuild's peak).
-    let mut history = if (npairs..=npairs + npairs / 4).contains(&spare.capacity()) {
-        let mut h = spare;
-        h.clear();
-        h.resize(npairs, H::default());
-        h
-    } else {
-        drop(spare);
-        vec![H::default(); npairs]
-    };
+    let mut history = vec![H::default(); npairs];
     let mut wall_history = vec![H::default(); wall_ids.len()];
     let mut slices = Vec::with_capacity(chunks);
     {

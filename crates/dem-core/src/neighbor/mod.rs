@@ -64,12 +64,6 @@ pub(crate) struct NeighborList<H> {
     pub wall_offsets: Vec<u32>,
     pub wall_ids: Vec<u32>,
     pub wall_history: Vec<H>,
-    /// The history array of the rebuild before, its entries stale: the next
-    /// rebuild writes its history into it. A rebuild holds the old and the
-    /// new history at once either way; keeping the old one's pages saves
-    /// the next rebuild faulting in and zeroing a fresh array (the largest
-    /// it makes), and leaves the resident peak as it was.
-    spare_history: Vec<H>,
     /// Number of rebuilds so far.
     pub rebuilds: u64,
     /// Rows kept without a search, over all rebuilds.
@@ -90,7 +84,6 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
             wall_offsets: vec![0],
             wall_ids: Vec::new(),
             wall_history: Vec::new(),
-            spare_history: Vec::new(),
             rebuilds: 0,
             kept_rows: 0,
             last_grid: None,
@@ -107,7 +100,7 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
                 + bytes(&self.serial)
                 + bytes(&self.wall_offsets)
                 + bytes(&self.wall_ids),
-            bytes(&self.history) + bytes(&self.wall_history) + bytes(&self.spare_history),
+            bytes(&self.history) + bytes(&self.wall_history),
         )
     }
 
@@ -228,12 +221,7 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
         );
         let found_kept = found.kept;
         let old = old.filter(|_| carry);
-        let spare = std::mem::take(&mut self.spare_history);
-        let (history, wall_history) =
-            carry_history(old.as_ref(), &found, &binned.order, spare, pool);
-        if let Some(old) = old {
-            self.spare_history = old.into_history();
-        }
+        let (history, wall_history) = carry_history(old.as_ref(), &found, &binned.order, pool);
         self.offsets = found.offsets;
         self.partners = found.partners;
         self.history = history;
