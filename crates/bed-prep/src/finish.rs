@@ -410,6 +410,19 @@ fn run_protocol<S: Space, L: ContactLaw<S> + Copy, F: FnMut(&Progress)>(
         sim.set_gravity(down::<S>(spec.gravity))?;
     }
 
+    // 3b. Hold the drag, now `drag / t_g` at the bed's gravity, until the
+    // damp criterion holds again. The ramp compresses the whole column,
+    // and it leaves the column ringing in its slowest mode, velocity ∝
+    // height; contact dashpots damp that only through the relative
+    // velocity of neighbours, ~ v/H per grain, so a tall bed rings for
+    // millions of steps once the drag is gone.
+    if g_prep != spec.gravity && run.enter(Stage::Hold) != Entry::Skip {
+        sim.set_drag(p.drag / t_g(spec.gravity))?;
+        run.advance(&mut sim, Phase::Damp, u64::MAX, spec.gravity, |s| {
+            s.step_count().is_multiple_of(50) && holds(s, spec.gravity, p.damp_factor)
+        })?;
+    }
+
     // 4. Release the drag, halving it every 2 t_g; once the bed meets the
     // static criterion (thresholds × 1) under the drag left, the drag force
     // m γ v is below the criterion's own bound and switching it off changes

@@ -133,17 +133,28 @@ pub(crate) enum Stage {
     TiledVerify = 2,
     Damp = 3,
     Ramp = 4,
-    Release = 5,
-    Verify = 6,
-    Done = 7,
+    Hold = 5,
+    Release = 6,
+    Verify = 7,
+    Done = 8,
 }
 
 impl Stage {
     fn from_u8(v: u8) -> Option<Self> {
         use Stage::*;
-        [Start, Fall, TiledVerify, Damp, Ramp, Release, Verify, Done]
-            .get(v as usize)
-            .copied()
+        [
+            Start,
+            Fall,
+            TiledVerify,
+            Damp,
+            Ramp,
+            Hold,
+            Release,
+            Verify,
+            Done,
+        ]
+        .get(v as usize)
+        .copied()
     }
 }
 
@@ -214,7 +225,7 @@ pub(crate) struct Writer<'a> {
 }
 
 const MAGIC: &[u8; 8] = b"BEDCKPT\0";
-const LAYOUT: u32 = 1;
+const LAYOUT: u32 = 2;
 
 impl<'a> Writer<'a> {
     pub fn new(config: &'a Checkpoints, spec: &BedSpec, session: &'a Session) -> Self {

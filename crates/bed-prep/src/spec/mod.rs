@@ -103,7 +103,12 @@ pub enum Placement {
 ///    while still creeping under drag speeds up again once the drag is gone);
 /// 3. *ramp* (only if `prep_gravity` differs from `gravity`): gravity moves
 ///    linearly to `gravity` over `ramp_time` `t_g`, drag still on (a sudden
-///    change releases stored elastic energy and can fluidise the bed);
+///    change releases stored elastic energy and can fluidise the bed), then
+///    the drag `drag / t_g` at the bed's gravity is held until the damp
+///    criterion holds again: the ramp leaves the column ringing in its
+///    slowest mode, a velocity ∝ height that contact dashpots damp only
+///    through the relative velocity of neighbours (a 240-row α = 2 column
+///    released at once kept 1e-2 m̄ g d̄ per grain for 200,000 steps);
 /// 4. *release*: the drag halves every 2 `t_g` down to 1/1000 and is then
 ///    switched off — or as soon as the static criterion holds under the
 ///    drag left (the drag force is then below the criterion's bound);

@@ -228,3 +228,39 @@ fn the_verify_phase_needs_its_consecutive_checks() {
             .contains("protocol.verify_checks")
     );
 }
+
+#[test]
+fn a_ramped_bed_is_held_under_drag_until_static() {
+    // Settled under a fifth of its gravity, then ramped: the ramp
+    // compresses the column, which then rings in its slowest mode, a
+    // velocity ∝ height that the contact dashpots damp only through the
+    // small relative velocity of neighbours. The drag must stay on until
+    // that has died, so the release starts from a static bed.
+    let spec = BedSpec {
+        width: 8.0,
+        protocol: bed_prep::Protocol {
+            prep_gravity: Some(0.02),
+            ramp_time: 2.0,
+            ..bed_prep::Protocol::default()
+        },
+        ..BedSpec::paper_2d(400)
+    };
+    let mut reports = Vec::new();
+    let bed: Bed<Dim2> = settle(&spec, Parallelism::Threads(1), |p| reports.push(*p)).unwrap();
+    use bed_prep::Phase;
+    let last_ramp = reports
+        .iter()
+        .rposition(|r| r.phase == Phase::Ramp)
+        .expect("a report from the ramp");
+    // The column still moves when the ramp ends (kinetic energy far above
+    // the 1e-8 threshold), and the next reports are the drag's hold, not
+    // the release.
+    assert!(reports[last_ramp].kinetic > 1e3 * spec.protocol.kinetic_threshold);
+    let after = &reports[last_ramp + 1..];
+    assert!(
+        after.first().is_some_and(|r| r.phase == Phase::Damp),
+        "{:?}",
+        after.first()
+    );
+    check_static(&bed.metrics, &spec);
+}
