@@ -39,18 +39,59 @@ impl<H> OldLists<H> {
     }
 }
 
-impl<H: Copy + Default + Send + Sync> OldLists<H> {
+impl<H: Copy + Default + PartialEq + Send + Sync> OldLists<H> {
     /// Takes the lists out of `list` before the bodies are re-sorted.
-    pub fn take(list: &mut NeighborList<H>) -> Self {
-        Self {
+    ///
+    /// With `set_only`, each row keeps only its entries whose history is
+    /// set (`!= H::default()`: in practice the touching pairs, since a
+    /// separated pair's history is reset), in their order, and the full
+    /// lists are freed before the new ones are built: the carry gives an
+    /// entry it does not find the default, which is what the dropped
+    /// entries held. The rows a rebuild keeps need the full old rows.
+    pub fn take(list: &mut NeighborList<H>, set_only: bool) -> Self {
+        let mut old = Self {
             partners: std::mem::take(&mut list.partners),
             offsets: std::mem::take(&mut list.offsets),
             history: std::mem::take(&mut list.history),
             wall_offsets: std::mem::take(&mut list.wall_offsets),
             wall_ids: std::mem::take(&mut list.wall_ids),
             wall_history: std::mem::take(&mut list.wall_history),
+        };
+        if set_only {
+            (old.offsets, old.partners, old.history) =
+                set_entries(&old.offsets, &old.partners, &old.history);
+            (old.wall_offsets, old.wall_ids, old.wall_history) =
+                set_entries(&old.wall_offsets, &old.wall_ids, &old.wall_history);
         }
+        old
     }
+}
+
+/// The rows `offsets`/`ids`/`history` with only the entries whose history
+/// is not the default, in their order.
+fn set_entries<H: Copy + Default + PartialEq>(
+    offsets: &[u32],
+    ids: &[u32],
+    history: &[H],
+) -> (Vec<u32>, Vec<u32>, Vec<H>) {
+    let unset = H::default();
+    let set = history.iter().filter(|h| **h != unset).count();
+    let (mut o, mut p, mut h) = (
+        Vec::with_capacity(offsets.len()),
+        Vec::with_capacity(set),
+        Vec::with_capacity(set),
+    );
+    o.push(0);
+    for w in offsets.windows(2) {
+        for k in w[0] as usize..w[1] as usize {
+            if history[k] != unset {
+                p.push(ids[k]);
+                h.push(history[k]);
+            }
+        }
+        o.push(p.len() as u32);
+    }
+    (o, p, h)
 }
 
 /// Position of `target` in `row`, searched from `cursor` on and then from
@@ -70,7 +111,7 @@ fn find_from(row: &[u32], cursor: usize, target: u32) -> Option<usize> {
 /// The history of every pair and wall entry of `found` (bodies re-sorted
 /// so that new index `i` was old index `order[i]`): carried from `old` by
 /// (owner, partner) and (owner, wall), else the default.
-pub(super) fn carry<H: Copy + Default + Send + Sync>(
+pub(super) fn carry<H: Copy + Default + PartialEq + Send + Sync>(
     old: Option<&OldLists<H>>,
     found: &Found,
     order: &[u32],

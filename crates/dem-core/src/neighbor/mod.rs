@@ -186,7 +186,9 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
         // history) or to keep rows.
         let carry = std::mem::size_of::<H>() > 0;
         let old = if carry || reuse_flags.is_some() {
-            Some(OldLists::take(self))
+            // Only the set springs when no row is kept: the old lists
+            // are at the rebuild's memory peak beside the new ones.
+            Some(OldLists::take(self, reuse_flags.is_none()))
         } else {
             // Nothing to carry: the old lists go before the new are built.
             self.partners = Vec::new();
