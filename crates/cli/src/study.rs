@@ -47,8 +47,11 @@ impl BatchArgs {
 }
 
 /// Progress after each run: on a terminal one bar redrawn in place,
-/// otherwise one plain line per run (for logs and batch systems).
-fn report_progress(p: &Progress<'_>) {
+/// otherwise one plain line per run (for logs and batch systems). The ETA
+/// is the mean wall time of the runs made so far times the runs left,
+/// over the runs at a time: the beds' making, which the elapsed time
+/// includes, does not enter it.
+fn report_progress(p: &Progress<'_>, run_seconds: &std::sync::Mutex<f64>, jobs: usize) {
     let v = p.scene.intruder.speed / p.scene.vb();
     let what = match (&p.outcome.failure, p.outcome.finished()) {
         (Some(f), _) => format!("v0/v_b = {v:.3e} FAILED ({f})"),
@@ -58,7 +61,12 @@ fn report_progress(p: &Progress<'_>) {
         ),
         _ => format!("v0/v_b = {v:.3e}"),
     };
-    let eta = p.elapsed / p.done as f64 * (p.total - p.done) as f64;
+    let spent = {
+        let mut sum = run_seconds.lock().unwrap_or_else(|e| e.into_inner());
+        *sum += p.seconds;
+        *sum
+    };
+    let eta = spent / p.done.max(1) as f64 * (p.total - p.done) as f64 / jobs.max(1) as f64;
     if std::io::stderr().is_terminal() {
         const WIDTH: usize = 30;
         let filled = p.done * WIDTH / p.total.max(1);
@@ -125,7 +133,9 @@ fn run(
             s.report(p)
         }
     };
-    let done = experiment::run_study_with_beds(&study, &store, &opts, &progress, report_progress)
+    let run_seconds = std::sync::Mutex::new(0.0);
+    let report = |p: &Progress<'_>| report_progress(p, &run_seconds, opts.jobs);
+    let done = experiment::run_study_with_beds(&study, &store, &opts, &progress, report)
         .map_err(|e| e.to_string())?;
     let failures: Vec<String> = done
         .results
