@@ -32,9 +32,12 @@
 pub struct Memory {
     /// The bodies' arrays ([`crate::Particles`]: state, properties, ids).
     pub bodies: usize,
-    /// The neighbour list: offsets, partners, slab bounds, wall lists.
+    /// The neighbour list: offsets, partners, slab bounds, wall lists (and
+    /// the last list's arrays, kept for the next rebuild to write over,
+    /// when the active region keeps rows).
     pub list: usize,
-    /// The contact springs of listed pairs and wall contacts.
+    /// The contact springs of listed pairs and wall contacts (and the last
+    /// list's, likewise).
     pub history: usize,
     /// Per-step work arrays: reference positions for the skin check, the
     /// new forces and torques of the predicted-velocity kick, wake marks.

@@ -14,6 +14,7 @@ use rayon::prelude::*;
 
 use super::NeighborList;
 use super::search::Found;
+use super::spare::{Spare, recycled};
 use crate::parallel::CHUNK;
 
 /// The lists of the last rebuild, kept to carry their history: partners by
@@ -58,12 +59,28 @@ impl<H: Copy + Default + PartialEq + Send + Sync> OldLists<H> {
             wall_history: std::mem::take(&mut list.wall_history),
         };
         if set_only {
+            // The full old arrays are freed before the new lists are built,
+            // not kept as a spare: a spare's springs would be resident
+            // beside the search's per-chunk lists, the rebuild's peak.
+            list.spare = Spare::default();
             (old.offsets, old.partners, old.history) =
                 set_entries(&old.offsets, &old.partners, &old.history);
             (old.wall_offsets, old.wall_ids, old.wall_history) =
                 set_entries(&old.wall_offsets, &old.wall_ids, &old.wall_history);
         }
         old
+    }
+
+    /// The arrays, for the next lists to be written in.
+    pub fn into_spare(self) -> Spare<H> {
+        Spare {
+            offsets: self.offsets,
+            partners: self.partners,
+            history: self.history,
+            wall_offsets: self.wall_offsets,
+            wall_ids: self.wall_ids,
+            wall_history: self.wall_history,
+        }
     }
 }
 
@@ -110,28 +127,31 @@ fn find_from(row: &[u32], cursor: usize, target: u32) -> Option<usize> {
 
 /// The history of every pair and wall entry of `found` (bodies re-sorted
 /// so that new index `i` was old index `order[i]`): carried from `old` by
-/// (owner, partner) and (owner, wall), else the default.
+/// (owner, partner) and (owner, wall), else the default; written in the
+/// spare's springs.
 pub(super) fn carry<H: Copy + Default + PartialEq + Send + Sync>(
     old: Option<&OldLists<H>>,
     found: &Found,
     order: &[u32],
+    spare: &mut Spare<H>,
     pool: &rayon::ThreadPool,
 ) -> (Vec<H>, Vec<H>) {
     let n = order.len();
     let chunks = n.div_ceil(CHUNK);
-    let npairs = found.partners.len();
-    let Some(old) = old else {
-        return (
-            vec![H::default(); npairs],
-            vec![H::default(); found.wall_ids.len()],
-        );
-    };
     let (offsets, partners) = (&found.offsets, &found.partners);
     let (wall_offsets, wall_ids) = (&found.wall_offsets, &found.wall_ids);
+    let defaults = |v: &mut Vec<H>, len: usize| {
+        let mut v = recycled(std::mem::take(v), len);
+        v.resize(len, H::default());
+        v
+    };
     // Written in place, each chunk into its own slice of the result (no
     // per-chunk copy to gather: one history less at the rebuild's peak).
-    let mut history = vec![H::default(); npairs];
-    let mut wall_history = vec![H::default(); wall_ids.len()];
+    let mut history = defaults(&mut spare.history, partners.len());
+    let mut wall_history = defaults(&mut spare.wall_history, wall_ids.len());
+    let Some(old) = old else {
+        return (history, wall_history);
+    };
     let mut slices = Vec::with_capacity(chunks);
     {
         let (mut h, mut wh) = (history.as_mut_slice(), wall_history.as_mut_slice());

@@ -32,6 +32,7 @@
 pub(crate) mod grid;
 mod history;
 mod search;
+mod spare;
 
 use contact_laws::{Kind, Space};
 
@@ -42,6 +43,7 @@ use crate::particles::Particles;
 use grid::Grid;
 use history::{OldLists, carry as carry_history};
 use search::{Reuse, find_pairs};
+use spare::Spare;
 
 /// The half neighbour list with its history, its slabs and the wall list.
 #[derive(Clone, Debug)]
@@ -70,6 +72,8 @@ pub(crate) struct NeighborList<H> {
     pub kept_rows: u64,
     /// The grid of the last rebuild (a row may be kept only on the same grid).
     pub last_grid: Option<Grid>,
+    /// Arrays of an earlier list that the next rebuild writes over.
+    spare: Spare<H>,
 }
 
 impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
@@ -87,20 +91,23 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
             rebuilds: 0,
             kept_rows: 0,
             last_grid: None,
+            spare: Spare::default(),
         }
     }
 
-    /// Heap bytes held: (the lists, the springs).
+    /// Heap bytes held: (the lists, the springs), spare arrays included.
     pub fn heap_bytes(&self) -> (usize, usize) {
         use crate::memory::bytes;
+        let (spare_list, spare_springs) = self.spare.heap_bytes();
         (
             bytes(&self.offsets)
                 + bytes(&self.partners)
                 + bytes(&self.slab_bounds)
                 + bytes(&self.serial)
                 + bytes(&self.wall_offsets)
-                + bytes(&self.wall_ids),
-            bytes(&self.history) + bytes(&self.wall_history),
+                + bytes(&self.wall_ids)
+                + spare_list,
+            bytes(&self.history) + bytes(&self.wall_history) + spare_springs,
         )
     }
 
@@ -185,14 +192,16 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
         // Keep what is needed to carry history (nothing for zero-size
         // history) or to keep rows.
         let carry = std::mem::size_of::<H>() > 0;
-        let old = if carry || reuse_flags.is_some() {
+        let keeps_rows = reuse_flags.is_some();
+        let old = if carry || keeps_rows {
             // Only the set springs when no row is kept: the old lists
             // are at the rebuild's memory peak beside the new ones.
-            Some(OldLists::take(self, reuse_flags.is_none()))
+            Some(OldLists::take(self, !keeps_rows))
         } else {
             // Nothing to carry: the old lists go before the new are built.
             self.partners = Vec::new();
             self.wall_ids = Vec::new();
+            self.spare = Spare::default();
             None
         };
         particles.permute(&binned.order);
@@ -219,11 +228,22 @@ impl<H: Copy + Default + PartialEq + Send + Sync> NeighborList<H> {
             skin,
             r_max,
             reuse.as_ref(),
+            &mut self.spare,
             pool,
         );
         let found_kept = found.kept;
-        let old = old.filter(|_| carry);
-        let (history, wall_history) = carry_history(old.as_ref(), &found, &binned.order, pool);
+        let (history, wall_history) = carry_history(
+            old.as_ref().filter(|_| carry),
+            &found,
+            &binned.order,
+            &mut self.spare,
+            pool,
+        );
+        // Full old lists (rows were kept from them) are the next rebuild's
+        // spare; set-only ones are too small to be one.
+        if keeps_rows && let Some(old) = old {
+            self.spare = old.into_spare();
+        }
         self.offsets = found.offsets;
         self.partners = found.partners;
         self.history = history;
@@ -385,5 +405,37 @@ mod tests {
         for (i, &id) in p.id.iter().enumerate() {
             assert_eq!(p.index[id as usize] as usize, i);
         }
+        // A full rebuild holds no spare; one that kept rows keeps the old
+        // lists as the spare.
+        assert_eq!(fresh_list.spare.heap_bytes(), (0, 0));
+        assert!(list.spare.heap_bytes().0 > 0 && list.spare.heap_bytes().1 > 0);
+        // Written over the spare or in fresh arrays: the same lists.
+        let mut cold = list.clone();
+        cold.spare = Spare::default();
+        let mut q = p.clone();
+        let reference = p.position.clone();
+        for k in (0..p.len()).step_by(5) {
+            let x = p.position[k];
+            if (2.0..11.0).contains(&x.x) && (2.0..11.0).contains(&x.y) {
+                let dx = Vec3::new(0.1 * rnd(), 0.1 * rnd(), 0.0);
+                p.position[k] += dx;
+                q.position[k] += dx;
+            }
+        }
+        let unmoved: Vec<bool> = (0..p.len())
+            .map(|k| p.position[k] == reference[k])
+            .collect();
+        list.rebuild(&mut p, &domain, 0.3, Some(&unmoved), &pool)
+            .unwrap();
+        cold.rebuild(&mut q, &domain, 0.3, Some(&unmoved), &pool)
+            .unwrap();
+        assert_eq!(p.id, q.id);
+        assert_eq!(list.offsets, cold.offsets);
+        assert_eq!(list.partners, cold.partners);
+        assert_eq!(list.history, cold.history);
+        assert_eq!(list.wall_offsets, cold.wall_offsets);
+        assert_eq!(list.wall_ids, cold.wall_ids);
+        assert_eq!(list.wall_history, cold.wall_history);
+        assert_eq!(list.serial, cold.serial);
     }
 }

@@ -11,6 +11,7 @@ use contact_laws::{Kind, Space};
 use rayon::prelude::*;
 
 use super::grid::{Binned, Grid};
+use super::spare::{Spare, recycled};
 use crate::colour::Slabs;
 use crate::domain::Domain;
 use crate::parallel::CHUNK;
@@ -54,9 +55,10 @@ pub(super) struct Reuse<'a> {
 /// chunks of owners (the result does not depend on the thread count).
 /// `particles` are sorted by cell as `binned` says; `r_max` is the largest
 /// radius. With `reuse`, unmoved grains in unmoved neighbourhoods take
-/// their old rows instead of a search (the same rows, see [`Reuse`]).
+/// their old rows instead of a search (the same rows, see [`Reuse`]). The
+/// lists are written in the spare's arrays.
 #[allow(clippy::too_many_arguments)]
-pub(super) fn find_pairs<S: Space>(
+pub(super) fn find_pairs<S: Space, H>(
     particles: &Particles<S>,
     grid: &Grid,
     binned: &Binned,
@@ -65,6 +67,7 @@ pub(super) fn find_pairs<S: Space>(
     skin: f64,
     r_max: f64,
     reuse: Option<&Reuse<'_>>,
+    spare: &mut Spare<H>,
     pool: &rayon::ThreadPool,
 ) -> Found {
     let n = particles.len();
@@ -219,12 +222,13 @@ pub(super) fn find_pairs<S: Space>(
     // Gathered at exact capacity (the list is the largest array a
     // rebuild makes, and growing by doubling would hold up to twice it).
     let total = |f: fn(&Built) -> usize| built.iter().map(f).sum::<usize>();
-    let mut offsets = Vec::with_capacity(n + 1);
+    let take = std::mem::take::<Vec<u32>>;
+    let mut offsets = recycled(take(&mut spare.offsets), n + 1);
     offsets.push(0u32);
-    let mut partners = Vec::with_capacity(total(|c| c.1.len()));
-    let mut wall_offsets = Vec::with_capacity(n + 1);
+    let mut partners = recycled(take(&mut spare.partners), total(|c| c.1.len()));
+    let mut wall_offsets = recycled(take(&mut spare.wall_offsets), n + 1);
     wall_offsets.push(0u32);
-    let mut wall_ids = Vec::with_capacity(total(|c| c.3.len()));
+    let mut wall_ids = recycled(take(&mut spare.wall_ids), total(|c| c.3.len()));
     let mut serial = Vec::with_capacity(total(|c| c.4.len()));
     let kept = total(|c| c.5);
     let (mut end, mut wall_end) = (0u32, 0u32);
